@@ -1,0 +1,12 @@
+// Placeholder until this subcommand's back end lands: says so and exits 3.
+#include "app/command.h"
+
+namespace vilog::app {
+
+Command registerSimCommand(CLI::App& root) {
+  CLI::App* sub = root.add_subcommand("sim", "(not built yet)");
+  sub->allow_extras();
+  return {sub, []() -> int { throw NotBuiltError("'vilog sim' is not built yet"); }};
+}
+
+}  // namespace vilog::app

@@ -1,0 +1,71 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vilog/export.h"
+#include "vilog/factor.h"
+#include "vilog/ids.h"
+#include "vilog/time.h"
+
+namespace vilog {
+
+/// A keyframe of the window: its id and its time on the IMU clock.
+struct KeyframeInfo {
+  KeyframeId id = kNoKeyframe;
+  Timestamp stamp = 0;
+};
+
+/// What a sensor plugin may ask of the graph manager.
+class VILOG_API GraphAccess {
+ public:
+  virtual ~GraphAccess();
+
+  /// The keyframe for a measurement at `t` (IMU clock): an existing keyframe within
+  /// `tolerance` of t is reused, otherwise one is created at t (its navigation blocks
+  /// `nav/<kf>/pose` and `nav/<kf>/speed_bias` initialised by IMU propagation, the IMU factor
+  /// across it split). Returns kNoKeyframe when t is before the window or the estimator is not
+  /// initialised yet.
+  virtual KeyframeId requestNavState(Timestamp t, Timestamp tolerance) = 0;
+
+  /// The window's keyframes, oldest first.
+  virtual std::vector<KeyframeInfo> keyframes() const = 0;
+
+  /// One keyframe of the window, or nothing when it is not (or no longer) in it.
+  virtual std::optional<KeyframeInfo> keyframe(KeyframeId id) const = 0;
+
+  /// Whether a factor is still in the graph (false once culled, retired or marginalised).
+  virtual bool isActive(FactorId id) const = 0;
+};
+
+/// The unit of change a sensor hands the graph once a window: its new factors, and the factors
+/// it retires (e.g. an IMU factor replaced by two when a keyframe splits it). New blocks are
+/// created through the StateRegistry before they are used here.
+class VILOG_API WindowBatch {
+ public:
+  virtual ~WindowBatch();
+  /// Adds a factor; every block it names must exist. Returns its id.
+  virtual FactorId add(std::shared_ptr<const Factor> factor) = 0;
+  /// Removes a factor this plugin added earlier (not a cull: nothing is reported).
+  virtual void retire(FactorId id) = 0;
+};
+
+/// What a plugin says when the oldest keyframe leaves the window (onMarginalize). For each block
+/// it owns that is anchored at the leaving keyframe it either re-anchors it (the block stays) or
+/// names it for marginalisation with the keyframe (the block and every factor on it go into the
+/// prior) — never both for the same block, which would count its information twice.
+class VILOG_API MarginalizationBatch {
+ public:
+  virtual ~MarginalizationBatch();
+  /// The keyframe that leaves.
+  virtual KeyframeId leaving() const = 0;
+  /// Marginalise `block` together with the leaving keyframe.
+  virtual void marginalize(const std::string& block) = 0;
+  /// Keep `block`, anchored from now on at `new_anchor` (a keyframe that stays).
+  virtual void reanchor(const std::string& block, KeyframeId new_anchor) = 0;
+  /// Factor changes to make before the Schur complement: a re-anchored block's factors on the
+  /// leaving keyframe are retired and re-expressed here, so they do not go into the prior.
+  virtual WindowBatch& changes() = 0;
+};
+
+}  // namespace vilog

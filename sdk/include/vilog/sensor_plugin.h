@@ -1,0 +1,73 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "vilog/export.h"
+#include "vilog/graph_access.h"
+#include "vilog/ids.h"
+#include "vilog/logger.h"
+#include "vilog/measurements/measurement.h"
+#include "vilog/plugin.h"
+#include "vilog/service.h"
+#include "vilog/state_registry.h"
+
+namespace vilog {
+
+/// What the kernel lends a sensor plugin for its life (from initialize() to destruction).
+struct SensorContext {
+  /// The sensor's name in the config (`sensors.<name>`), also the owner of its blocks.
+  std::string name;
+  StateRegistry* states = nullptr;
+  GraphAccess* graph = nullptr;
+  ServiceRegistry* services = nullptr;
+  const Logger* log = nullptr;
+};
+
+/// One named value a sensor reports of what it estimated (calibration.csv, summary.json):
+/// e.g. {"cam0.dt_s", {0.0123}} or {"lidar0.T_b_l", {px, py, pz, qx, qy, qz, qw}}.
+struct ReportValue {
+  std::string key;
+  std::vector<double> values;
+};
+
+/// A sensor modality: front end (de-skew, features, tracking, ENU conversion), its calibration
+/// states and its factors. The kernel calls, in this order:
+///   configure() once; initialize() once, before any data (create calibration blocks, offer
+///   services); then, interleaved in time order: consume() for each of its measurements,
+///   onKeyframe() for every new keyframe (whoever asked for it), emit() once a window when every
+///   active sensor is readyUntil() the newest keyframe, onMarginalize() when the oldest
+///   keyframe leaves; report() after each window.
+/// Exceptions thrown while running mark the modality failed for that window; the others go on.
+class VILOG_API SensorPlugin : public Plugin {
+ public:
+  ~SensorPlugin() override;
+
+  /// The letter of the factors this sensor makes (modality::kImu, kVisual, kLidar, kGnss, ...).
+  virtual Modality modality() const = 0;
+
+  /// Creates the calibration blocks, looks up or offers services. The context stays valid.
+  virtual void initialize(const SensorContext& context) = 0;
+
+  /// One measurement of this sensor, in non-decreasing stamp order. Bad data (NaN, a stamp
+  /// going back) is dropped with a warning naming the stamp, or throws InputError.
+  virtual void consume(const MeasurementData& measurement) = 0;
+
+  /// Everything this sensor will ever say about times up to the returned one (IMU clock) has
+  /// been consumed: a window whose newest keyframe is at or before it can be solved.
+  virtual Timestamp readyUntil() const = 0;
+
+  /// A keyframe was created at `stamp`.
+  virtual void onKeyframe(const KeyframeInfo& keyframe) {}
+
+  /// Hands this window's new factors (and retirements) to the graph.
+  virtual void emit(WindowBatch& batch) = 0;
+
+  /// The oldest keyframe leaves the window: re-anchor or name for marginalisation every block
+  /// this sensor owns that is anchored there (see MarginalizationBatch).
+  virtual void onMarginalize(MarginalizationBatch& batch) {}
+
+  /// What the sensor estimated, read after each window.
+  virtual std::vector<ReportValue> report() const { return {}; }
+};
+
+}  // namespace vilog

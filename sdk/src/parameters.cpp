@@ -1,0 +1,2 @@
+// Being written (config work): ParamSpec builders, validateParameters, formatParameters.
+#include "vilog/parameters.h"

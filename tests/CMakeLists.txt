@@ -1,0 +1,45 @@
+# Tests mirror the source folders: tests/<area>/. An area with its own CMakeLists.txt builds
+# what it needs (test plugins, fixtures); otherwise every <area>/*_test.cpp goes into one
+# GoogleTest program `test_<area>` linked against the kernel.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Paths the tests read: the shared recorded data beside the checkout, and the repo itself.
+get_filename_component(VILOG_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+set(VILOG_TEST_DEFINITIONS
+  VILOG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VILOG_SHARED_DATA_DIR="${VILOG_SHARED_DATA_DIR}"
+  VILOG_TEST_PLUGIN_DIR="${VILOG_PLUGIN_OUTPUT_DIR}"
+  VILOG_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  VILOG_EXECUTABLE="$<TARGET_FILE:vilog>")
+
+# vilog_add_test(<name> SOURCES <files...> [LIBRARIES <libs...>] [LABELS <labels...>])
+function(vilog_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE vilog_kernel GTest::gtest GTest::gtest_main GTest::gmock
+                        vilog_compile_options ${ARG_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE ${VILOG_TEST_DEFINITIONS})
+  add_dependencies(${name} vilog)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+file(GLOB VILOG_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area_dir ${VILOG_TEST_AREAS})
+  if(NOT IS_DIRECTORY ${area_dir})
+    continue()
+  endif()
+  get_filename_component(area ${area_dir} NAME)
+  if(EXISTS ${area_dir}/CMakeLists.txt)
+    add_subdirectory(${area_dir})
+  else()
+    file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/*_test.cpp)
+    if(area_sources)
+      vilog_add_test(test_${area} SOURCES ${area_sources})
+    endif()
+  endif()
+endforeach()
