@@ -41,7 +41,9 @@ Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& theta) {
   const Eigen::Matrix3d W = hat(theta);
   if (a < 1e-6) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
   const double a2 = a * a;
-  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(a)) / a2 * W +
+  // (1 − cos a)/a² written as ½ (sin(a/2) / (a/2))²: 1 − cos a loses half the digits near 0.
+  const double sinc_half = std::sin(0.5 * a) / (0.5 * a);
+  return Eigen::Matrix3d::Identity() - 0.5 * sinc_half * sinc_half * W +
          (a - std::sin(a)) / (a2 * a) * W * W;
 }
 
@@ -50,8 +52,10 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& theta) {
   const Eigen::Matrix3d W = hat(theta);
   if (a < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 12.0;
   const double a2 = a * a;
+  // (1 + cos a)/(2a sin a) written as cos(a/2)/(2a sin(a/2)): 1 + cos a loses digits near π.
+  const double half = 0.5 * a;
   return Eigen::Matrix3d::Identity() + 0.5 * W +
-         (1.0 / a2 - (1.0 + std::cos(a)) / (2.0 * a * std::sin(a))) * W * W;
+         (1.0 / a2 - std::cos(half) / (2.0 * a * std::sin(half))) * W * W;
 }
 
 Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& theta) { return rightJacobian(-theta); }
