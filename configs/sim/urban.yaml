@@ -1,0 +1,68 @@
+# Simulated ground vehicle in a grid of city blocks (~1.5 km in 1200 s, the length and duration
+# of the paper's building00), speed = the real i2Nav-Robot street00 odometer profile (built into
+# the sim plugin from street00_speed_10hz.txt beside this file). Sensor suite of the i2Nav-Robot:
+# ADIS16465 IMU (front-right-down body), left camera, AT128-mounted LiDAR pose, GNSS antenna.
+#   vilog run configs/sim/urban.yaml --set source.duration_s=60 --set source.seed=7
+source:
+  plugin: sim
+  scenario: urban
+  duration_s: 1200
+  seed: 1
+  speed_scale: 1.0
+  origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }
+  # The truth the estimator has to find (what `sensors:` says is only its initial guess).
+  truth:
+    cam0:
+      T_b_c:   # i2Nav-Robot camera.left.T_imu_cam, rotated by ~0.5° and shifted by 2 cm
+        matrix: [[0.00549192, -0.00206914, 0.99998278, 0.09],
+                 [0.99998051, -0.00295932, -0.00549803, -0.18],
+                 [0.00297065, 0.99999348, 0.00205284, -0.054],
+                 [0.0, 0.0, 0.0, 1.0]]
+      dt_s: 0.015
+    lidar0:
+      T_b_l:   # i2Nav-Robot lidar.at128.T_lidar_imu (LiDAR to IMU despite the name)
+        matrix: [[0.99993817, -0.00770257, -0.00802099, 0.042],
+                 [-0.0077132, -0.99996941, -0.00129509, -0.018],
+                 [-0.00801077, 0.00135687, -0.99996699, -0.063],
+                 [0.0, 0.0, 0.0, 1.0]]
+      dt_s: -0.008
+    gnss0: { lever_arm: [0.0, -0.07, -0.365], dt_s: 0.0 }
+  camera: { pixel_noise_px: 0.7, darkness: [[820.0, 835.0]] }
+  lidar: { beams: 16, columns: 1024 }
+  gnss: { rate_hz: 1.0, phase_s: 0.37, outlier_rate: 0.01, outages: [[450.0, 480.0]] }
+estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
+policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
+sensors:
+  imu0:
+    plugin: imu
+    topic: /imu
+    rate_hz: 200          # also read by the sim source
+  cam0:
+    plugin: camera
+    topic: /cam0
+    rate_hz: 10           # also read by the sim source
+    intrinsics: { fx: 1064.8950, fy: 1065.2546, cx: 801.4049, cy: 624.6878, width: 1600, height: 1200,
+                  distortion: [-0.1516, 0.0942, 0.000169, -0.000142, -0.0229] }   # also read by the sim
+    T_b_c:
+      matrix: [[0.00549192, -0.00206914, 0.99998278, 0.09],
+               [0.99998051, -0.00295932, -0.00549803, -0.2],
+               [0.00297065, 0.99999348, 0.00205284, -0.054],
+               [0.0, 0.0, 0.0, 1.0]]
+    dt: { init_s: 0.0, estimate: true }
+  lidar0:
+    plugin: lidar
+    topic: /points
+    rate_hz: 10           # also read by the sim source
+    T_b_l:
+      matrix: [[0.99993817, -0.00770257, -0.00802099, 0.042],
+               [-0.0077132, -0.99996941, -0.00129509, -0.018],
+               [-0.00801077, 0.00135687, -0.99996699, -0.063],
+               [0.0, 0.0, 0.0, 1.0]]
+    dt: { init_s: 0.0, estimate: true }
+  gnss0:
+    plugin: gnss
+    topic: /fix
+    rate_hz: 1            # also read by the sim source
+    lever_arm: [0.0, -0.07, -0.365]
+    origin: first_fix
+output: { dir: out/sim_urban }

@@ -1,0 +1,13 @@
+#pragma once
+#include <Eigen/Core>
+
+#include "sensor_setup.h"
+
+namespace vilog::sim {
+
+/// Projects a point in the camera frame (z forward) through the pinhole + radial-tangential
+/// (k1 k2 p1 p2 k3, OpenCV's order) model into distorted pixels. False behind the camera or
+/// outside the region where the distortion polynomial is monotonic (normalised r² > 1.3).
+bool projectRadtan(const CameraSetup& c, const Eigen::Vector3d& p_c, Eigen::Vector2d& uv);
+
+}  // namespace vilog::sim

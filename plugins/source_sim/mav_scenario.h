@@ -1,0 +1,15 @@
+#pragma once
+#include <cstdint>
+
+#include "scenario.h"
+
+namespace vilog::sim {
+
+/// The `mav` scenario: a micro air vehicle in a courtyard (like NTU VIRAL eee_03): 3 s on the
+/// ground, take-off to ~4 m, a figure-eight with climbs and descents, fast yaw turns (up to
+/// ~4 rad/s, at random times from the "trajectory" stream), landing, 3 s on the ground. Roll and
+/// pitch follow the thrust direction a_w + g, as a multirotor's do. The scene ("world" stream):
+/// buildings around a 90 m courtyard, trees and poles inside.
+Scenario makeMavScenario(double duration_s, std::uint64_t seed);
+
+}  // namespace vilog::sim

@@ -1,0 +1,20 @@
+#pragma once
+#include <string>
+
+#include "trajectory.h"
+#include "world.h"
+
+namespace vilog::sim {
+
+/// A generated scenario: the true motion of the body and the static scene around it. Times are
+/// seconds since the start of the scenario (true time); duration_s is how long data is generated.
+struct Scenario {
+  std::string name;
+  Trajectory trajectory;
+  World world;
+  double duration_s = 0.0;
+  /// Path length of the trajectory over the duration, m (for reports).
+  double length_m = 0.0;
+};
+
+}  // namespace vilog::sim

@@ -1,0 +1,104 @@
+// The parameter schema of the `sim` source (its defaults come from the setup structs).
+#include <sstream>
+
+#include "sim_source.h"
+
+namespace vilog::sim {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+ParamSpec intervals(const std::string& name, const std::string& doc) {
+  return ParamSpec::list(name, doc + " ([[t0_s, t1_s], ...], s since the start, true time)",
+                         ParamSpec::vector("interval", 2, "[t0_s, t1_s]"))
+      .withDefault("[]");
+}
+
+}  // namespace
+
+ParamSchema SimSource::parameters() const {
+  const ImuSetup imu;
+  const CameraSetup cam;
+  const LidarSetup lidar;
+  const GnssSetup gnss;
+  const GeodeticOrigin origin;
+  return {
+      ParamSpec::string("scenario", "urban (city blocks, ground vehicle), mav (micro air vehicle), file")
+          .withDefault("urban")
+          .oneOf({"urban", "mav", "file"}),
+      ParamSpec::string("trajectory_file", "recorded trajectory for scenario file (relative to the config)")
+          .withDefault("\"\""),
+      ParamSpec::string("trajectory_format", "format of trajectory_file").withDefault("tum").oneOf({"tum", "euroc", "urbannav"}),
+      ParamSpec::real("duration_s", "seconds of data; 0 = the scenario's own (urban 1200, mav 150, file: all)")
+          .withDefault("0")
+          .range(0, 1e6)
+          .unit("s"),
+      ParamSpec::integer("seed", "seed of every random stream").withDefault("1").range(0, 9.0e15),
+      ParamSpec::real("speed_scale", "urban: factor on the street00 speed profile").withDefault("1").greaterThan(0),
+      ParamSpec::string("speed_profile", "urban: 't_s speed_mps' file; empty = built-in street00 (10 Hz)")
+          .withDefault("\"\""),
+      ParamSpec::real("start_time_s", "stamp of the scenario start (IMU clock)").withDefault("1700000000").unit("s"),
+      ParamSpec::boolean("noise", "false turns off every noise, bias and outlier (for tests)").withDefault("true"),
+      ParamSpec::map("origin", "geodetic origin of the ENU world frame",
+                     {ParamSpec::real("lat_deg", "latitude").withDefault(num(origin.lat_deg)).range(-90, 90).unit("deg"),
+                      ParamSpec::real("lon_deg", "longitude").withDefault(num(origin.lon_deg)).range(-180, 180).unit("deg"),
+                      ParamSpec::real("h_m", "ellipsoidal height").withDefault(num(origin.h_m)).unit("m")}),
+      ParamSpec::dict("truth", "the true calibration of each sensor (by sensor name)",
+                      ParamSpec::map("sensor", "true calibration",
+                                     {ParamSpec::any("T_b_c", "camera to body: {p, q: [x,y,z,w]} or {matrix}"),
+                                      ParamSpec::any("T_b_l", "LiDAR to body: {p, q: [x,y,z,w]} or {matrix}"),
+                                      ParamSpec::real("dt_s", "time offset, t_true = t_stamp + dt_s").unit("s"),
+                                      ParamSpec::vector("lever_arm", 3, "GNSS antenna in b").unit("m")}))
+          .withDefault("{}"),
+      ParamSpec::map(
+          "imu", "IMU model (ADIS16465 datasheet defaults)",
+          {ParamSpec::real("rate_hz", "sample rate").withDefault(num(imu.rate_hz)).greaterThan(0).unit("Hz"),
+           ParamSpec::real("gyro_noise_density", "").withDefault(num(imu.gyro_noise_density)).range(0, 1).unit("rad/s/sqrt(Hz)"),
+           ParamSpec::real("accel_noise_density", "").withDefault(num(imu.accel_noise_density)).range(0, 10).unit("m/s^2/sqrt(Hz)"),
+           ParamSpec::real("gyro_bias_rw", "").withDefault(num(imu.gyro_bias_rw)).range(0, 1).unit("rad/s^2/sqrt(Hz)"),
+           ParamSpec::real("accel_bias_rw", "").withDefault(num(imu.accel_bias_rw)).range(0, 1).unit("m/s^3/sqrt(Hz)"),
+           ParamSpec::real("gyro_bias_sigma", "turn-on bias σ").withDefault(num(imu.gyro_bias_sigma)).range(0, 1).unit("rad/s"),
+           ParamSpec::real("accel_bias_sigma", "turn-on bias σ").withDefault(num(imu.accel_bias_sigma)).range(0, 10).unit("m/s^2"),
+           intervals("loss", "no IMU samples")}),
+      ParamSpec::map(
+          "camera", "camera and tracker model (intrinsics and rate_hz come from the sensor's node when given)",
+          {ParamSpec::real("rate_hz", "frame rate").withDefault(num(cam.rate_hz)).greaterThan(0).unit("Hz"),
+           ParamSpec::real("pixel_noise_px", "σ per axis").withDefault(num(cam.pixel_noise_px)).range(0, 100).unit("px"),
+           ParamSpec::real("min_range_m", "").withDefault(num(cam.min_range_m)).range(0, 1e3).unit("m"),
+           ParamSpec::real("max_range_m", "").withDefault(num(cam.max_range_m)).greaterThan(0).unit("m"),
+           ParamSpec::integer("max_features", "features a frame at most").withDefault(std::to_string(cam.max_features)).range(1, 100000),
+           ParamSpec::real("mean_track_length", "mean KLT track length").withDefault(num(cam.mean_track_length)).range(1, 1e6).unit("frames"),
+           ParamSpec::real("min_distance_px", "between detections").withDefault(num(cam.min_distance_px)).range(0, 1e4).unit("px"),
+           intervals("darkness", "frames without features"), intervals("loss", "no frames")}),
+      ParamSpec::map(
+          "lidar", "spinning LiDAR model",
+          {ParamSpec::real("rate_hz", "sweep rate").withDefault(num(lidar.rate_hz)).greaterThan(0).unit("Hz"),
+           ParamSpec::integer("beams", "rings").withDefault(std::to_string(lidar.beams)).range(1, 256),
+           ParamSpec::integer("columns", "firings a revolution").withDefault(std::to_string(lidar.columns)).range(1, 65536),
+           ParamSpec::real("fov_up_deg", "").withDefault(num(lidar.fov_up_deg)).range(-90, 90).unit("deg"),
+           ParamSpec::real("fov_down_deg", "").withDefault(num(lidar.fov_down_deg)).range(-90, 90).unit("deg"),
+           ParamSpec::real("min_range_m", "").withDefault(num(lidar.min_range_m)).range(0, 1e3).unit("m"),
+           ParamSpec::real("max_range_m", "").withDefault(num(lidar.max_range_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("range_noise_m", "σ").withDefault(num(lidar.range_noise_m)).range(0, 10).unit("m"),
+           intervals("loss", "no sweeps")}),
+      ParamSpec::map(
+          "gnss", "GNSS receiver model",
+          {ParamSpec::real("rate_hz", "fix rate").withDefault(num(gnss.rate_hz)).range(0.01, 10).unit("Hz"),
+           ParamSpec::real("phase_s", "fix time after each whole period").withDefault(num(gnss.phase_s)).range(0, 100).unit("s"),
+           ParamSpec::real("sigma_en_m", "σ east, north").withDefault(num(gnss.sigma_en_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("sigma_u_m", "σ up").withDefault(num(gnss.sigma_u_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("outlier_rate", "share of multipath outliers").withDefault(num(gnss.outlier_rate)).range(0, 1),
+           ParamSpec::real("outlier_min_m", "").withDefault(num(gnss.outlier_min_m)).range(0, 1e4).unit("m"),
+           ParamSpec::real("outlier_max_m", "").withDefault(num(gnss.outlier_max_m)).range(0, 1e4).unit("m"),
+           intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)")}),
+  };
+}
+
+std::string SimSource::exampleParameters() const { return "{scenario: urban, duration_s: 5, seed: 3}"; }
+
+}  // namespace vilog::sim

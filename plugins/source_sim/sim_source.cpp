@@ -1,0 +1,327 @@
+#include "sim_source.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+#include "camera_generator.h"
+#include "file_scenario.h"
+#include "imu_generator.h"
+#include "lidar_generator.h"
+#include "mav_scenario.h"
+#include "urban_scenario.h"
+#include "vilog/errors.h"
+#include "yaml_read.h"
+
+namespace vilog::sim {
+namespace {
+
+YAML::Node child(const YAML::Node& node, const std::string& key) {
+  if (!node || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& c = node;
+  const YAML::Node v = c[key];
+  return (v && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
+}
+
+std::string resolvePath(const std::string& dir, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || dir.empty()) return path;
+  return (std::filesystem::path(dir) / path).string();
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+SimSource::SimSource() = default;
+SimSource::~SimSource() = default;
+
+void SimSource::configure(const YAML::Node& params, const PluginContext& context) {
+  params_ = YAML::Clone(params ? params : YAML::Node(YAML::NodeType::Map));
+  config_dir_ = context.config_dir;
+  const std::string path = context.config_path.empty() ? "source" : context.config_path;
+  scenario_name_ = readOr<std::string>(params_, "scenario", "urban", path);
+  if (scenario_name_ != "urban" && scenario_name_ != "mav" && scenario_name_ != "file") {
+    throw ConfigError(path + ".scenario", "one of urban, mav, file");
+  }
+  if (scenario_name_ == "file" && readOr<std::string>(params_, "trajectory_file", "", path).empty()) {
+    throw ConfigError(path + ".trajectory_file", "a trajectory file for scenario file");
+  }
+  seed_ = readOr<std::uint64_t>(params_, "seed", 1, path);
+  duration_s_ = readOr<double>(params_, "duration_s", 0.0, path);
+  if (!(duration_s_ >= 0.0)) throw ConfigError(path + ".duration_s", "a duration >= 0 s");
+  if (!(readOr<double>(params_, "speed_scale", 1.0, path) > 0.0)) throw ConfigError(path + ".speed_scale", "a factor > 0");
+  start_ns_ = fromSeconds(readOr<double>(params_, "start_time_s", 1700000000.0, path));
+  noise_ = readOr<bool>(params_, "noise", true, path);
+  const YAML::Node o = child(params_, "origin");
+  origin_.lat_deg = readOr<double>(o, "lat_deg", origin_.lat_deg, path + ".origin");
+  origin_.lon_deg = readOr<double>(o, "lon_deg", origin_.lon_deg, path + ".origin");
+  origin_.h_m = readOr<double>(o, "h_m", origin_.h_m, path + ".origin");
+}
+
+void SimSource::buildScenario(const std::string& config_dir) {
+  const std::string path = "source";
+  if (scenario_name_ == "urban") {
+    UrbanOptions options;
+    options.duration_s = duration_s_ > 0 ? duration_s_ : 1200.0;
+    options.speed_scale = readOr<double>(params_, "speed_scale", 1.0, path);
+    const std::string profile = readOr<std::string>(params_, "speed_profile", "", path);
+    options.speed = profile.empty() ? parseSpeedProfile(builtinSpeedProfileText(), "built-in street00 profile")
+                                    : parseSpeedProfile(readFile(resolvePath(config_dir, profile)), profile);
+    scenario_ = std::make_unique<Scenario>(makeUrbanScenario(options, seed_));
+  } else if (scenario_name_ == "mav") {
+    scenario_ = std::make_unique<Scenario>(makeMavScenario(duration_s_ > 0 ? duration_s_ : 150.0, seed_));
+  } else {
+    scenario_ = std::make_unique<Scenario>(
+        makeFileScenario(resolvePath(config_dir, readOr<std::string>(params_, "trajectory_file", "", path)),
+                         readOr<std::string>(params_, "trajectory_format", "tum", path), duration_s_, seed_));
+  }
+  caster_ = std::make_unique<RayCaster>(scenario_->world);
+}
+
+void SimSource::open(const SourceContext& context) {
+  if (!params_) configure(YAML::Node(YAML::NodeType::Map), PluginContext{"source", "source", context.config_dir, context.log});
+  // Check the sensors before any work.
+  for (const auto& s : context.sensors) {
+    if (s.plugin != "imu" && s.plugin != "camera" && s.plugin != "lidar" && s.plugin != "gnss") {
+      throw ConfigError("sensors." + s.name + ".plugin",
+                        "a sensor the sim source can simulate (imu, camera, lidar, gnss), not '" + s.plugin + "'");
+    }
+  }
+  buildScenario(context.config_dir.empty() ? config_dir_ : context.config_dir);
+  const double duration = scenario_->duration_s;
+  const YAML::Node truth = child(params_, "truth");
+  streams_.clear();
+  for (const auto& s : context.sensors) {
+    const YAML::Node t = child(truth, s.name);
+    const std::string tpath = "source.truth." + s.name;
+    const YAML::Node& cfg = s.config;
+    Stream stream;
+    stream.sensor = s.name;
+    if (s.plugin == "imu") {
+      const YAML::Node m = child(params_, "imu");
+      ImuSetup x;
+      x.name = s.name;
+      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.imu"), "sensors." + s.name);
+      x.gyro_noise_density = readOr<double>(m, "gyro_noise_density", x.gyro_noise_density, "source.imu");
+      x.accel_noise_density = readOr<double>(m, "accel_noise_density", x.accel_noise_density, "source.imu");
+      x.gyro_bias_rw = readOr<double>(m, "gyro_bias_rw", x.gyro_bias_rw, "source.imu");
+      x.accel_bias_rw = readOr<double>(m, "accel_bias_rw", x.accel_bias_rw, "source.imu");
+      x.gyro_bias_sigma = readOr<double>(m, "gyro_bias_sigma", x.gyro_bias_sigma, "source.imu");
+      x.accel_bias_sigma = readOr<double>(m, "accel_bias_sigma", x.accel_bias_sigma, "source.imu");
+      x.loss = readIntervals(m, "loss", "source.imu");
+      x.noise = noise_;
+      imus_.push_back(x);
+      stream.generator = std::make_unique<ImuGenerator>(x, scenario_->trajectory, duration, start_ns_, seed_);
+    } else if (s.plugin == "camera") {
+      const YAML::Node m = child(params_, "camera");
+      CameraSetup x;
+      x.name = s.name;
+      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.camera"), "sensors." + s.name);
+      // Intrinsics as the estimator is told them, when the sensor's node has them.
+      const YAML::Node in = child(cfg, "intrinsics");
+      if (in && in.IsMap()) {
+        const std::string ip = "sensors." + s.name + ".intrinsics";
+        x.fx = readOr<double>(in, "fx", x.fx, ip);
+        x.fy = readOr<double>(in, "fy", x.fy, ip);
+        x.cx = readOr<double>(in, "cx", x.cx, ip);
+        x.cy = readOr<double>(in, "cy", x.cy, ip);
+        x.width = readOr<int>(in, "width", x.width, ip);
+        x.height = readOr<int>(in, "height", x.height, ip);
+        const auto d = readOr<std::vector<double>>(in, "distortion", {}, ip);
+        if (d.size() >= 4) {
+          x.k1 = d[0];
+          x.k2 = d[1];
+          x.p1 = d[2];
+          x.p2 = d[3];
+          x.k3 = d.size() >= 5 ? d[4] : 0.0;
+        }
+      }
+      x.pixel_noise_px = readOr<double>(m, "pixel_noise_px", x.pixel_noise_px, "source.camera");
+      x.min_range_m = readOr<double>(m, "min_range_m", x.min_range_m, "source.camera");
+      x.max_range_m = readOr<double>(m, "max_range_m", x.max_range_m, "source.camera");
+      x.max_features = readOr<int>(m, "max_features", x.max_features, "source.camera");
+      x.mean_track_length = readOr<double>(m, "mean_track_length", x.mean_track_length, "source.camera");
+      x.min_distance_px = readOr<double>(m, "min_distance_px", x.min_distance_px, "source.camera");
+      x.darkness = readIntervals(m, "darkness", "source.camera");
+      x.loss = readIntervals(m, "loss", "source.camera");
+      if (child(t, "T_b_c")) x.T_b_c = readPose(child(t, "T_b_c"), tpath + ".T_b_c");
+      x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
+      x.noise = noise_;
+      cameras_.push_back(x);
+      stream.generator = std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_,
+                                                           duration, start_ns_, seed_);
+    } else if (s.plugin == "lidar") {
+      const YAML::Node m = child(params_, "lidar");
+      LidarSetup x;
+      x.name = s.name;
+      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.lidar"), "sensors." + s.name);
+      x.beams = readOr<int>(m, "beams", x.beams, "source.lidar");
+      x.columns = readOr<int>(m, "columns", x.columns, "source.lidar");
+      x.fov_up_deg = readOr<double>(m, "fov_up_deg", x.fov_up_deg, "source.lidar");
+      x.fov_down_deg = readOr<double>(m, "fov_down_deg", x.fov_down_deg, "source.lidar");
+      x.min_range_m = readOr<double>(m, "min_range_m", x.min_range_m, "source.lidar");
+      x.max_range_m = readOr<double>(m, "max_range_m", x.max_range_m, "source.lidar");
+      x.range_noise_m = readOr<double>(m, "range_noise_m", x.range_noise_m, "source.lidar");
+      x.loss = readIntervals(m, "loss", "source.lidar");
+      if (child(t, "T_b_l")) x.T_b_l = readPose(child(t, "T_b_l"), tpath + ".T_b_l");
+      x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
+      x.noise = noise_;
+      lidars_.push_back(x);
+      stream.generator = std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_);
+    } else {
+      const YAML::Node m = child(params_, "gnss");
+      GnssSetup x;
+      x.name = s.name;
+      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.gnss"), "sensors." + s.name);
+      x.phase_s = readOr<double>(m, "phase_s", x.phase_s, "source.gnss");
+      x.sigma_en_m = readOr<double>(m, "sigma_en_m", x.sigma_en_m, "source.gnss");
+      x.sigma_u_m = readOr<double>(m, "sigma_u_m", x.sigma_u_m, "source.gnss");
+      x.outlier_rate = readOr<double>(m, "outlier_rate", x.outlier_rate, "source.gnss");
+      x.outlier_min_m = readOr<double>(m, "outlier_min_m", x.outlier_min_m, "source.gnss");
+      x.outlier_max_m = readOr<double>(m, "outlier_max_m", x.outlier_max_m, "source.gnss");
+      x.outages = readIntervals(m, "outages", "source.gnss");
+      x.loss = readIntervals(m, "loss", "source.gnss");
+      const auto lever = readOr<std::vector<double>>(t, "lever_arm", {}, tpath);
+      if (!lever.empty()) {
+        if (lever.size() != 3) throw ConfigError(tpath + ".lever_arm", "3 numbers");
+        x.lever_arm = Eigen::Vector3d(lever[0], lever[1], lever[2]);
+      }
+      x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
+      x.noise = noise_;
+      if (!noise_) x.outlier_rate = 0.0;
+      gnss_.push_back(x);
+      stream.generator =
+          std::make_unique<GnssGenerator>(x, origin_, scenario_->trajectory, duration, start_ns_, seed_);
+    }
+    streams_.push_back(std::move(stream));
+  }
+}
+
+bool SimSource::next(Measurement& out) {
+  int best = -1;
+  Timestamp best_stamp = 0;
+  for (size_t i = 0; i < streams_.size(); ++i) {
+    Stream& s = streams_[i];
+    if (!s.has_pending && s.generator) {
+      s.has_pending = s.generator->next(s.pending);
+      if (!s.has_pending) s.generator.reset();
+    }
+    if (s.has_pending) {
+      const Timestamp t = stampOf(s.pending);
+      if (best < 0 || t < best_stamp) {
+        best = static_cast<int>(i);
+        best_stamp = t;
+      }
+    }
+  }
+  if (best < 0) return false;
+  Stream& s = streams_[best];
+  out.sensor = s.sensor;
+  out.data = std::move(s.pending);
+  s.has_pending = false;
+  return true;
+}
+
+std::optional<std::pair<Timestamp, Timestamp>> SimSource::timeSpan() const {
+  if (!scenario_) return std::nullopt;
+  return std::make_pair(start_ns_, start_ns_ + fromSeconds(scenario_->duration_s));
+}
+
+std::vector<GroundTruthPose> SimSource::groundTruth() const {
+  std::vector<GroundTruthPose> out;
+  if (!scenario_) return out;
+  const long long n = static_cast<long long>(std::floor(scenario_->duration_s * 100.0 + 1e-6));
+  out.reserve(n + 1);
+  for (long long k = 0; k <= n; ++k) {
+    GroundTruthPose g;
+    g.stamp = start_ns_ + k * 10000000LL;
+    g.T_w_b = scenario_->trajectory.poseAt(static_cast<double>(k) * 0.01);
+    out.push_back(g);
+  }
+  return out;
+}
+
+void SimSource::writeExtras(const std::string& directory) const {
+  if (!scenario_) return;
+  std::filesystem::create_directories(directory);
+  YAML::Emitter y;
+  y << YAML::BeginMap;
+  y << YAML::Key << "scenario" << YAML::Value << scenario_->name;
+  y << YAML::Key << "seed" << YAML::Value << seed_;
+  y << YAML::Key << "duration_s" << YAML::Value << scenario_->duration_s;
+  y << YAML::Key << "length_m" << YAML::Value << scenario_->length_m;
+  y << YAML::Key << "start_time" << YAML::Value << formatSeconds(start_ns_);
+  y << YAML::Key << "noise" << YAML::Value << noise_;
+  y << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "lat_deg"
+    << YAML::Value << origin_.lat_deg << YAML::Key << "lon_deg" << YAML::Value << origin_.lon_deg << YAML::Key
+    << "h_m" << YAML::Value << origin_.h_m << YAML::EndMap;
+  y << YAML::Key << "ground_truth" << YAML::Value << "IMU pose T_w_b in ENU of origin, 100 Hz, IMU clock";
+  y << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+  auto intervals = [&y](const char* key, const Intervals& iv) {
+    y << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& s : iv.spans) y << YAML::Flow << YAML::BeginSeq << s.first << s.second << YAML::EndSeq;
+    y << YAML::EndSeq;
+  };
+  for (const auto& x : imus_) {
+    y << YAML::Key << x.name << YAML::Value << YAML::BeginMap << YAML::Key << "plugin" << YAML::Value << "imu";
+    y << YAML::Key << "rate_hz" << YAML::Value << x.rate_hz;
+    intervals("loss", x.loss);
+    y << YAML::EndMap;
+  }
+  for (const auto& x : cameras_) {
+    y << YAML::Key << x.name << YAML::Value << YAML::BeginMap << YAML::Key << "plugin" << YAML::Value << "camera";
+    y << YAML::Key << "T_b_c" << YAML::Value;
+    emitPose(y, x.T_b_c);
+    y << YAML::Key << "dt_s" << YAML::Value << x.dt_s << YAML::Key << "rate_hz" << YAML::Value << x.rate_hz;
+    y << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginSeq << x.fx << x.fy << x.cx << x.cy
+      << YAML::EndSeq;
+    y << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq << x.k1 << x.k2 << x.p1 << x.p2
+      << x.k3 << YAML::EndSeq;
+    intervals("darkness", x.darkness);
+    intervals("loss", x.loss);
+    y << YAML::EndMap;
+  }
+  for (const auto& x : lidars_) {
+    y << YAML::Key << x.name << YAML::Value << YAML::BeginMap << YAML::Key << "plugin" << YAML::Value << "lidar";
+    y << YAML::Key << "T_b_l" << YAML::Value;
+    emitPose(y, x.T_b_l);
+    y << YAML::Key << "dt_s" << YAML::Value << x.dt_s;
+    intervals("loss", x.loss);
+    y << YAML::EndMap;
+  }
+  for (const auto& x : gnss_) {
+    y << YAML::Key << x.name << YAML::Value << YAML::BeginMap << YAML::Key << "plugin" << YAML::Value << "gnss";
+    y << YAML::Key << "lever_arm" << YAML::Value << YAML::Flow << YAML::BeginSeq << x.lever_arm.x()
+      << x.lever_arm.y() << x.lever_arm.z() << YAML::EndSeq;
+    y << YAML::Key << "dt_s" << YAML::Value << x.dt_s << YAML::Key << "outlier_rate" << YAML::Value << x.outlier_rate;
+    intervals("outages", x.outages);
+    intervals("loss", x.loss);
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap << YAML::EndMap;
+  std::ofstream(std::filesystem::path(directory) / "truth.yaml") << y.c_str() << "\n";
+
+  // The multipath outliers, regenerated from each GNSS stream's own seed (same as streamed).
+  std::ofstream csv(std::filesystem::path(directory) / "gnss_outliers.csv");
+  csv << "# sensor,stamp_ns,stamp_s,offset_e_m,offset_n_m,offset_u_m\n";
+  csv << std::fixed << std::setprecision(6);
+  for (const auto& x : gnss_) {
+    GnssGenerator g(x, origin_, scenario_->trajectory, scenario_->duration_s, start_ns_, seed_);
+    MeasurementData m;
+    while (g.next(m)) {
+    }
+    for (const auto& o : g.outliers()) {
+      csv << x.name << "," << o.stamp << "," << formatSeconds(o.stamp) << "," << o.offset_enu.x() << ","
+          << o.offset_enu.y() << "," << o.offset_enu.z() << "\n";
+    }
+  }
+}
+
+}  // namespace vilog::sim

@@ -1,0 +1,71 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gnss_generator.h"
+#include "ray_caster.h"
+#include "scenario.h"
+#include "sensor_setup.h"
+#include "stream_generator.h"
+#include "vilog/source_plugin.h"
+
+namespace vilog::sim {
+
+/// The `sim` source: generates the scenario (`urban`, `mav` or `file`) and the streams of the
+/// sensors the config names — plugin "imu", "camera" (feature frames), "lidar" or "gnss" — on
+/// demand, merged in non-decreasing stamp order, ties broken by the order of context.sensors.
+/// Every stream draws from its own random stream (seed, sensor name); the trajectory and the
+/// world from their own ("trajectory", "world"), so adding or removing a sensor changes no other
+/// data. Stamps are on each sensor's clock: t_stamp = t_true − dt. Ground truth: the IMU pose
+/// T_w_b in the ENU frame of source.origin at 100 Hz on the IMU clock.
+class SimSource : public SourcePlugin {
+ public:
+  SimSource();
+  ~SimSource() override;
+
+  ParamSchema parameters() const override;
+  std::string exampleParameters() const override;
+  void configure(const YAML::Node& params, const PluginContext& context) override;
+  void open(const SourceContext& context) override;
+  bool next(Measurement& out) override;
+  std::optional<std::pair<Timestamp, Timestamp>> timeSpan() const override;
+  bool hasGroundTruth() const override { return true; }
+  std::vector<GroundTruthPose> groundTruth() const override;
+  void writeExtras(const std::string& directory) const override;
+
+  /// The generated scenario (valid after open()); for tests and tools.
+  const Scenario& scenario() const { return *scenario_; }
+  const RayCaster& caster() const { return *caster_; }
+  /// The generator of the i-th requested sensor (in context.sensors order), for tests.
+  StreamGenerator* generator(size_t i) const { return streams_[i].generator.get(); }
+
+ private:
+  struct Stream {
+    std::string sensor;
+    std::unique_ptr<StreamGenerator> generator;
+    bool has_pending = false;
+    MeasurementData pending;
+  };
+
+  void buildScenario(const std::string& config_dir);
+
+  YAML::Node params_;
+  std::string scenario_name_ = "urban";
+  std::string config_dir_;
+  std::uint64_t seed_ = 1;
+  double duration_s_ = 0.0;
+  Timestamp start_ns_ = 0;
+  bool noise_ = true;
+  GeodeticOrigin origin_;
+  std::unique_ptr<Scenario> scenario_;
+  std::unique_ptr<RayCaster> caster_;
+  std::vector<Stream> streams_;
+  std::vector<ImuSetup> imus_;
+  std::vector<CameraSetup> cameras_;
+  std::vector<LidarSetup> lidars_;
+  std::vector<GnssSetup> gnss_;
+};
+
+}  // namespace vilog::sim

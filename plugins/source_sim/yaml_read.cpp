@@ -1,0 +1,101 @@
+#include "yaml_read.h"
+
+#include <cmath>
+#include <cstdint>
+
+#include "vilog/errors.h"
+
+namespace vilog::sim {
+
+template <class T>
+T readOr(const YAML::Node& node, const std::string& key, const T& fallback, const std::string& path) {
+  if (!node || !node.IsMap()) return fallback;
+  const YAML::Node& cnode = node;
+  const YAML::Node v = cnode[key];
+  if (!v || v.IsNull()) return fallback;
+  try {
+    return v.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(path + "." + key, "a value of the right type");
+  }
+}
+
+template double readOr<double>(const YAML::Node&, const std::string&, const double&, const std::string&);
+template int readOr<int>(const YAML::Node&, const std::string&, const int&, const std::string&);
+template bool readOr<bool>(const YAML::Node&, const std::string&, const bool&, const std::string&);
+template std::string readOr<std::string>(const YAML::Node&, const std::string&, const std::string&,
+                                         const std::string&);
+template std::uint64_t readOr<std::uint64_t>(const YAML::Node&, const std::string&, const std::uint64_t&,
+                                             const std::string&);
+template std::vector<double> readOr<std::vector<double>>(const YAML::Node&, const std::string&,
+                                                         const std::vector<double>&, const std::string&);
+
+Intervals readIntervals(const YAML::Node& node, const std::string& key, const std::string& path) {
+  Intervals out;
+  if (!node || !node.IsMap()) return out;
+  const YAML::Node& cnode = node;
+  const YAML::Node list = cnode[key];
+  if (!list || list.IsNull()) return out;
+  if (!list.IsSequence()) throw ConfigError(path + "." + key, "a list of [t0_s, t1_s] intervals");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string item = path + "." + key + "[" + std::to_string(i) + "]";
+    std::vector<double> v;
+    try {
+      v = list[i].as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(item, "[t0_s, t1_s]");
+    }
+    if (v.size() != 2 || !(v[0] <= v[1])) throw ConfigError(item, "[t0_s, t1_s] with t0_s <= t1_s");
+    out.spans.emplace_back(v[0], v[1]);
+  }
+  return out;
+}
+
+Pose readPose(const YAML::Node& node, const std::string& path) {
+  if (!node.IsMap()) throw ConfigError(path, "{p: [x, y, z], q: [x, y, z, w]} or {matrix: 4x4}");
+  const YAML::Node& cnode = node;
+  if (cnode["matrix"]) {
+    std::vector<double> flat;
+    const YAML::Node m = cnode["matrix"];
+    try {
+      if (m.IsSequence() && m.size() == 4 && m[0].IsSequence()) {
+        for (size_t r = 0; r < 4; ++r) {
+          const auto row = m[r].as<std::vector<double>>();
+          if (row.size() != 4) throw ConfigError(path + ".matrix", "4 rows of 4 numbers");
+          flat.insert(flat.end(), row.begin(), row.end());
+        }
+      } else {
+        flat = m.as<std::vector<double>>();
+      }
+    } catch (const YAML::Exception&) {
+      throw ConfigError(path + ".matrix", "4 rows of 4 numbers or 16 numbers");
+    }
+    if (flat.size() != 16) throw ConfigError(path + ".matrix", "4 rows of 4 numbers or 16 numbers");
+    Eigen::Matrix4d T;
+    for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = flat[i];
+    return Pose::fromMatrix(T);
+  }
+  std::vector<double> p, q;
+  try {
+    p = cnode["p"] ? cnode["p"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
+    q = cnode["q"] ? cnode["q"].as<std::vector<double>>() : std::vector<double>{0, 0, 0, 1};
+  } catch (const YAML::Exception&) {
+    throw ConfigError(path, "{p: [x, y, z], q: [x, y, z, w]}");
+  }
+  if (p.size() != 3) throw ConfigError(path + ".p", "3 numbers");
+  if (q.size() != 4) throw ConfigError(path + ".q", "4 numbers x, y, z, w");
+  Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+  if (!(std::fabs(quat.norm() - 1.0) < 1e-3)) throw ConfigError(path + ".q", "a unit quaternion");
+  return Pose(Eigen::Vector3d(p[0], p[1], p[2]), quat.normalized());
+}
+
+void emitPose(YAML::Emitter& out, const Pose& pose) {
+  out << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "p" << YAML::Value << YAML::Flow << YAML::BeginSeq << pose.p.x() << pose.p.y()
+      << pose.p.z() << YAML::EndSeq;
+  out << YAML::Key << "q" << YAML::Value << YAML::Flow << YAML::BeginSeq << pose.q.x() << pose.q.y()
+      << pose.q.z() << pose.q.w() << YAML::EndSeq;
+  out << YAML::EndMap;
+}
+
+}  // namespace vilog::sim

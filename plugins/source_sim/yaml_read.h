@@ -1,0 +1,26 @@
+#pragma once
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "intervals.h"
+#include "vilog/pose.h"
+
+namespace vilog::sim {
+
+/// Reads `node[key]` as T, or `fallback` when the key is absent or null. Uses only const
+/// access (yaml-cpp 0.7's non-const operator[] inserts keys). Throws ConfigError naming
+/// `path.key` when the value has the wrong type.
+template <class T>
+T readOr(const YAML::Node& node, const std::string& key, const T& fallback, const std::string& path);
+
+/// Interval lists `[[t0, t1], ...]` (seconds since the scenario start, t0 ≤ t1).
+Intervals readIntervals(const YAML::Node& node, const std::string& key, const std::string& path);
+
+/// A pose given as `{p: [x, y, z], q: [x, y, z, w]}` or `{matrix: 4×4 (rows, or 16 numbers)}`.
+Pose readPose(const YAML::Node& node, const std::string& path);
+
+/// Writes a pose as `{p: [...], q: [x, y, z, w]}` into an emitter.
+void emitPose(YAML::Emitter& out, const Pose& pose);
+
+}  // namespace vilog::sim
