@@ -5,7 +5,7 @@ file(GLOB_RECURSE VILOG_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(vilog_sdk SHARED ${VILOG_SDK_SOURCES})
 add_library(vilog::sdk ALIAS vilog_sdk)
 set_target_properties(vilog_sdk PROPERTIES
-  OUTPUT_NAME vilog_sdk VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  OUTPUT_NAME vilog_sdk EXPORT_NAME sdk VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(vilog_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -34,3 +34,4 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/vilogConfigVersion.cmake
   cmake/VilogAddPlugin.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vilog)
+add_subdirectory(conformance)

@@ -1,12 +1,67 @@
-// Placeholder until this subcommand's back end lands: says so and exits 3.
+// `vilog check-plugin LIBRARY [--fixture YAML] [--path DIR ...] [--seed N] [--strict-configure]`:
+// runs the conformance kit (sdk/conformance) on one plugin library and prints its report.
+// Exit 0 when no check fails (skips allowed), 1 when one fails, 2 when the library cannot even
+// be loaded (the host's message) or the fixture is bad.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "app/command.h"
+#include "plugin_host/plugin_search_path.h"
+#include "vilog/conformance/plugin_checker.h"
+#include "vilog/plugin.h"
 
 namespace vilog::app {
 
 Command registerCheckPluginCommand(CLI::App& root) {
-  CLI::App* sub = root.add_subcommand("check-plugin", "(not built yet)");
-  sub->allow_extras();
-  return {sub, []() -> int { throw NotBuiltError("'vilog check-plugin' is not built yet"); }};
+  CLI::App* sub = root.add_subcommand(
+      "check-plugin", "run the conformance checks on one plugin library");
+  struct Options {
+    std::string library;
+    std::string fixture;
+    std::vector<std::string> paths;
+    std::uint64_t seed = 1;
+    bool strict_configure = false;
+  };
+  auto options = std::make_shared<Options>();
+  sub->add_option("LIBRARY", options->library, "the plugin library (.so) to check")->required();
+  sub->add_option("--fixture", options->fixture,
+                  "a YAML file with `source:` (parameters) and `sensors:` to open a source with")
+      ->type_name("YAML");
+  sub->add_option("--path", options->paths,
+                  "a folder searched first for plugins of the same name (repeatable)");
+  sub->add_option("--seed", options->seed, "seed of the generated policy inputs")
+      ->capture_default_str();
+  sub->add_flag("--strict-configure", options->strict_configure,
+                "also require configure() to refuse out-of-range values by itself (by default "
+                "it is enough that the declared schema does, as the SDK's contract says)");
+  return {sub, [options]() -> int {
+            conformance::CheckPluginOptions check;
+            if (!options->fixture.empty()) check.fixture_file = options->fixture;
+            check.seed = options->seed;
+            check.configure_must_check_values = options->strict_configure;
+            if (!options->paths.empty()) {
+              check.search_path = kernel::pluginSearchPath(
+                  options->paths, std::filesystem::current_path(), kernel::SearchOrigin::kCommandLine);
+            }
+            const conformance::PluginCheck result =
+                conformance::checkPlugin(std::filesystem::path(options->library), check);
+            std::cout << "vilog check-plugin " << options->library << '\n';
+            if (result.info) {
+              std::cout << "plugin '" << result.info->name << "' (" << toString(result.info->kind)
+                        << ", version " << result.info->version << ")\n";
+            }
+            std::cout << result.report.format();
+            if (!result.loaded) {
+              const conformance::CheckResult* load = result.report.find("library.load");
+              std::cerr << "vilog: check-plugin: the library cannot be loaded: "
+                        << (load != nullptr ? load->message : std::string("unknown reason")) << '\n';
+              return kExitBadInput;
+            }
+            return result.report.allPassed() ? kExitOk : kExitInternal;
+          }};
 }
 
 }  // namespace vilog::app
