@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "vilog/pose.h"
 #include "vilog/time.h"
 
@@ -17,8 +19,20 @@ struct StampedPose {
   Pose T_w_b;
 };
 
-/// A trajectory: stamped poses with strictly increasing stamps (the readers guarantee it).
+/// A trajectory: stamped poses in time order. Stamps never decrease (the readers guarantee it);
+/// two poses may share a stamp, as in some recorded files evo reads and keeps.
 using Trajectory = std::vector<StampedPose>;
+
+/// Poses as evo holds them for its metrics (`poses_se3`): 4×4 matrices [R p; 0 1]. From a
+/// quaternion R is orthonormal; a KITTI file's R is kept as written. evo does not
+/// re-orthonormalise KITTI matrices, and at the 7 significant digits of KITTI's ground truth that
+/// moves RPE and rotation errors by up to 1e-5 relative, so the metrics work on these matrices.
+using PoseMatrices = std::vector<Eigen::Matrix4d>;
+
+/// A pose as a 4×4 matrix (R from the normalised quaternion, as evo's quaternion_matrix).
+Eigen::Matrix4d poseMatrix(const Pose& T);
+/// poseMatrix of every pose.
+PoseMatrices toPoseMatrices(const Trajectory& trajectory);
 
 /// The trajectory file formats `vilog eval` reads, named as evo's subcommands name them.
 ///  - kTum:   one pose a line, `t x y z qx qy qz qw` (seconds, metres, Hamilton quaternion with w
@@ -38,12 +52,17 @@ std::string formatName(TrajectoryFormat format);
 
 /// Readers. `name` is what error messages call the source (normally the file name). Every error —
 /// a missing or empty file, a malformed line, a number that is not finite, a zero quaternion, a
-/// stamp that does not increase — throws vilog::InputError whose message starts "name:line: ".
-/// Quaternions (and KITTI rotation matrices) are normalised, as evo's quaternion_matrix does.
+/// stamp before the previous one — throws vilog::InputError whose message starts "name:line: ".
+/// Quaternions are normalised, as evo's quaternion_matrix does.
 Trajectory readTumTrajectory(const std::string& path);
 Trajectory readTumTrajectory(std::istream& in, const std::string& name);
 Trajectory readKittiTrajectory(const std::string& path);
 Trajectory readKittiTrajectory(std::istream& in, const std::string& name);
+/// A KITTI file's poses with the matrices exactly as written (what evo computes with).
+PoseMatrices readKittiPoseMatrices(const std::string& path);
+PoseMatrices readKittiPoseMatrices(std::istream& in, const std::string& name);
+/// The trajectory of KITTI pose matrices: stamps 0, 1, 2 … s, rotations re-orthonormalised.
+Trajectory kittiTrajectory(const PoseMatrices& poses);
 Trajectory readEurocGroundTruth(const std::string& path);
 Trajectory readEurocGroundTruth(std::istream& in, const std::string& name);
 /// Dispatches on `format`.

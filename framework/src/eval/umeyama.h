@@ -1,0 +1,52 @@
+#pragma once
+#include <string>
+
+#include <Eigen/Core>
+
+#include "eval/trajectory.h"
+
+namespace vilog::eval {
+
+/// A similarity transform x' = s·R·x + t (an SE(3) transform when s = 1).
+struct Sim3Transform {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double s = 1.0;
+
+  /// The 4×4 matrix [s·R t; 0 1].
+  Eigen::Matrix4d matrix() const;
+  /// Applies the transform to a pose as evo's PosePath3D.align does: the position is scaled
+  /// first, then the rigid part is applied from the left: p' = R·(s·p) + t, R' = R·R_p.
+  Pose apply(const Pose& T) const;
+  /// The same on a 4×4 pose matrix (the result is again [R' p'; 0 1], not a Sim(3) matrix).
+  Eigen::Matrix4d apply(const Eigen::Matrix4d& T) const;
+};
+
+/// How the estimate is aligned onto the ground truth before the errors are computed.
+///  kNone: as it is; kSe3: Umeyama rotation + translation (evo `-a`); kSim3: Umeyama rotation,
+///  translation and scale (evo `-as`, for monocular estimates).
+enum class Alignment { kNone, kSe3, kSim3 };
+
+/// "none", "se3" or "sim3"; throws std::invalid_argument naming the text otherwise.
+Alignment parseAlignment(const std::string& name);
+std::string alignmentName(Alignment alignment);
+
+/// Umeyama's least-squares similarity (IEEE PAMI 13(4), 1991, eqs. 34–43) mapping the columns of
+/// `src` onto those of `dst`: dst ≈ s·R·src + t; s = 1 unless `with_scale`. This is what evo's
+/// geometry.umeyama_alignment computes (Eigen::umeyama is the same algorithm). Throws
+/// vilog::InputError when the point sets differ in size, or when the cross-covariance has rank
+/// below 2 (fewer than three non-collinear points), as evo refuses then.
+Sim3Transform umeyamaAlignment(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                               bool with_scale);
+
+/// Aligns `estimate` (already associated pose by pose with `groundtruth`) onto the ground truth
+/// using all matched positions (evo's n_to_align = -1), in place, and returns the transform used
+/// (the identity for kNone). Throws vilog::InputError as umeyamaAlignment does, or when the two
+/// differ in length.
+Sim3Transform alignTrajectory(Trajectory& estimate, const Trajectory& groundtruth,
+                              Alignment alignment);
+/// The same on pose matrices.
+Sim3Transform alignPoses(PoseMatrices& estimate, const PoseMatrices& groundtruth,
+                         Alignment alignment);
+
+}  // namespace vilog::eval
