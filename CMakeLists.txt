@@ -42,6 +42,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 include(GNUInstallDirs)
 set(VILOG_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/vilog/plugins)
+# Installed binaries find libvilog_sdk relative to themselves (bin/ -> lib/, lib/vilog/plugins/ -> lib/).
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 
 add_subdirectory(sdk)
 add_subdirectory(framework)

@@ -8,7 +8,9 @@ add_library(vilog_kernel STATIC ${VILOG_KERNEL_SOURCES})
 target_include_directories(vilog_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(vilog_kernel PUBLIC
   VILOG_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${VILOG_INSTALL_PLUGIN_DIR}"
-  VILOG_BUILD_PLUGIN_DIR="${VILOG_PLUGIN_OUTPUT_DIR}")
+  VILOG_INSTALL_PLUGIN_DIR_FROM_BIN="../${VILOG_INSTALL_PLUGIN_DIR}"
+  VILOG_BUILD_PLUGIN_DIR="${VILOG_PLUGIN_OUTPUT_DIR}"
+  VILOG_BUILD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(vilog_kernel
   PUBLIC vilog_sdk Ceres::ceres Boost::filesystem Boost::boost spdlog::spdlog yaml-cpp
          ${GeographicLib_LIBRARIES} Threads::Threads ${CMAKE_DL_LIBS}
@@ -17,4 +19,7 @@ target_include_directories(vilog_kernel PUBLIC ${GeographicLib_INCLUDE_DIRS})
 
 add_executable(vilog ${VILOG_APP_SOURCES})
 target_link_libraries(vilog PRIVATE vilog_kernel CLI11::CLI11 vilog_compile_options)
+if(TARGET vilog_conformance)
+  target_link_libraries(vilog PRIVATE vilog_conformance)
+endif()
 install(TARGETS vilog RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

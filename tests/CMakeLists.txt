@@ -24,8 +24,10 @@ function(vilog_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # ctest names read <area>.<Suite>.<Test> so that `ctest -R <area>` selects an area.
+  string(REGEX REPLACE "^test_" "" prefix ${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${ARG_LABELS}")
+                       TEST_PREFIX "${prefix}." PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 file(GLOB VILOG_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

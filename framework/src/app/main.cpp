@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/command.h"
+#include "plugin_host/plugin_error.h"
 #include "vilog/errors.h"
 #include "vilog/version.h"
 
@@ -34,13 +35,13 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
 
-  spdlog::set_pattern("[%l] %v");
   spdlog::set_level(verbose ? spdlog::level::debug
                             : quiet ? spdlog::level::warn : spdlog::level::info);
   // Logs go to stderr; stdout carries only a command's results.
   spdlog::default_logger()->sinks().clear();
   spdlog::default_logger()->sinks().push_back(
       std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  spdlog::set_pattern("[%l] %v");
 
   for (const Command& command : commands) {
     if (!command.app->parsed()) continue;
@@ -52,6 +53,12 @@ int main(int argc, char** argv) {
     } catch (const vilog::InputError& e) {
       std::cerr << "vilog: input error: " << e.what() << '\n';
       return kExitBadInput;
+    } catch (const vilog::kernel::PluginError& e) {
+      std::cerr << "vilog: plugin error: " << e.what() << '\n';
+      return kExitBadInput;
+    } catch (const vilog::kernel::PluginCallError& e) {
+      std::cerr << "vilog: plugin failure: " << e.what() << '\n';
+      return kExitInternal;
     } catch (const NotBuiltError& e) {
       std::cerr << "vilog: not built yet: " << e.what() << '\n';
       return kExitNotBuilt;

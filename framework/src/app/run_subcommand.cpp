@@ -1,12 +1,38 @@
-// Placeholder until this subcommand's back end lands: says so and exits 3.
+// `vilog run CONFIG [--out DIR] [--set KEY=VALUE ...]`: validates the whole configuration (every
+// key, every plugin, every plugin's parameters) before anything else, then runs the estimator.
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
 #include "app/command.h"
+#include "pipeline/run_assembly.h"
 
 namespace vilog::app {
 
 Command registerRunCommand(CLI::App& root) {
-  CLI::App* sub = root.add_subcommand("run", "(not built yet)");
-  sub->allow_extras();
-  return {sub, []() -> int { throw NotBuiltError("'vilog run' is not built yet"); }};
+  CLI::App* sub = root.add_subcommand("run", "run the estimator on the configured data");
+  struct Options {
+    std::string config;
+    std::string out;
+    std::vector<std::string> sets;
+  };
+  auto options = std::make_shared<Options>();
+  sub->add_option("CONFIG", options->config, "run configuration (YAML)")->required();
+  sub->add_option("--out", options->out, "output folder (overrides output.dir)");
+  sub->add_option("--set", options->sets, "override a config key: KEY=VALUE (VALUE is YAML)")
+      ->allow_extra_args(false);
+  return {sub, [options]() -> int {
+            kernel::RunAssembly run = kernel::assembleRun(options->config, options->sets,
+                                                          options->out,
+                                                          kernel::AssemblyScope::kEverything);
+            spdlog::info("configuration {} is valid: source '{}', policy '{}', {} sensor(s)",
+                         options->config, run.effective["source"]["plugin"].as<std::string>(),
+                         run.effective["policy"]["plugin"].as<std::string>(), run.sensors.size());
+            throw NotBuiltError(
+                "the estimator back end (graph manager, sliding window, marginalisation, "
+                "two-stage solve) is not built yet; the configuration was checked and is valid");
+          }};
 }
 
 }  // namespace vilog::app

@@ -1,0 +1,104 @@
+#include "pipeline/run_assembly.h"
+
+#include <filesystem>
+
+#include "config/config_loader.h"
+#include "config/set_override.h"
+#include "plugin_host/plugin_call.h"
+#include "plugin_host/plugin_search_path.h"
+#include "vilog/errors.h"
+
+namespace vilog::kernel {
+namespace {
+
+std::vector<std::string> stringList(const YAML::Node& node) {
+  std::vector<std::string> out;
+  if (node && node.IsSequence()) {
+    for (const YAML::Node& item : node) out.push_back(item.as<std::string>());
+  }
+  return out;
+}
+
+// Creates the plugin a node names, or says which key named an unknown or unloadable one.
+template <class T>
+std::shared_ptr<T> createNamed(const RunAssembly& run, const PluginNode& node) {
+  try {
+    return run.host->create<T>(node.plugin);
+  } catch (const PluginError& e) {
+    throw run.document.withLocation(ConfigError(node.path + ".plugin", e.what()));
+  }
+}
+
+// Validates a plugin's own parameters, configures it, and puts the validated node into the
+// effective config.
+void configureNamed(RunAssembly& run, Plugin& plugin, const PluginNode& node,
+                    YAML::Node effective_slot_parent, const std::string& slot) {
+  const ParamSchema schema = callPlugin(node.path, "parameters()", [&] {
+    return plugin.parameters();
+  });
+  const YAML::Node params = validatePluginParams(run.document, node, schema);
+  run.loggers.push_back(std::make_unique<PluginLogger>(node.instance));
+  const PluginContext context{node.instance, node.path, run.document.configDir(),
+                              run.loggers.back().get()};
+  try {
+    callPlugin(node.path, "configure()", [&] { plugin.configure(params, context); });
+  } catch (const ConfigError& e) {
+    throw run.document.withLocation(e);
+  }
+  effective_slot_parent[slot] = joinPluginNode(node, params);
+}
+
+}  // namespace
+
+RunAssembly assembleRun(const std::string& config_path,
+                        const std::vector<std::string>& set_overrides, const std::string& out_dir,
+                        AssemblyScope scope) {
+  RunAssembly run;
+  run.document = loadConfig(config_path, set_overrides);
+  if (!out_dir.empty()) {
+    applySetOverride(SetOverride{{"output", "dir"}, YAML::Node(out_dir), "--out " + out_dir},
+                     run.document);
+  }
+  run.effective = validateRunConfig(run.document);
+  const RunPluginNodes nodes = splitRunConfig(run.effective);
+  run.output_dir = run.effective["output"]["dir"].as<std::string>();
+
+  run.host = std::make_unique<PluginHost>(pluginSearchPath(
+      stringList(run.effective["plugin_paths"]), run.document.configDir(), SearchOrigin::kConfig));
+
+  run.source = createNamed<SourcePlugin>(run, nodes.source);
+  configureNamed(run, *run.source, nodes.source, run.effective, "source");
+
+  if (scope == AssemblyScope::kEverything) {
+    run.policy = createNamed<ElasticPolicy>(run, nodes.policy);
+    configureNamed(run, *run.policy, nodes.policy, run.effective, "policy");
+  }
+
+  YAML::Node sensors_node = run.effective["sensors"];
+  for (const PluginNode& node : nodes.sensors) {
+    SensorInstance instance{node, nullptr};
+    if (scope == AssemblyScope::kEverything) {
+      instance.plugin = createNamed<SensorPlugin>(run, node);
+      configureNamed(run, *instance.plugin, node, sensors_node, node.instance);
+    }
+    // The source sees the sensor's node as the config gives it (validated by the sensor's own
+    // plugin when that is loaded).
+    YAML::Node config = sensors_node[node.instance];
+    run.source_context.sensors.push_back(
+        SensorRequest{node.instance, node.plugin, node.topic, YAML::Clone(config)});
+    run.sensors.push_back(std::move(instance));
+  }
+  run.source_context.config_dir = run.document.configDir();
+  run.source_context.log = run.loggers.front().get();  // the source's, made first
+  return run;
+}
+
+void openSource(RunAssembly& run) {
+  try {
+    callPlugin("source", "open()", [&] { run.source->open(run.source_context); });
+  } catch (const ConfigError& e) {
+    throw run.document.withLocation(e);
+  }
+}
+
+}  // namespace vilog::kernel

@@ -1,0 +1,19 @@
+# A vilog plugin built out of tree against the installed SDK. Copy this folder, rename the
+# target and the class, and build:
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=<vilog install prefix> && cmake --build build
+# then point vilog at it: `vilog plugins --path build` or `plugin_paths: [build]` in a config.
+cmake_minimum_required(VERSION 3.18)
+project(my_vilog_plugin LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(vilog 0.1 REQUIRED)
+
+# vilog_add_plugin() builds a MODULE library with hidden symbols and -fno-gnu-unique, linked
+# against vilog::sdk only. Its output lands in this build folder.
+vilog_add_plugin(my_policy
+  SOURCES src/max_share_policy.cpp src/plugin.cpp
+  OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,112 @@
+// The `vilog` program as a user meets it: exit codes and messages (DESIGN.md: 0 success, 2 bad
+// configuration or input, 3 not built yet), run as a separate process.
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include "pipeline_test_util.h"
+
+namespace vilog::kernel {
+namespace {
+
+using testing::ScratchDir;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result runVilog(const std::string& args) {
+  const std::string command = std::string(VILOG_EXECUTABLE) + " " + args + " 2>&1";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    result.output.append(buffer.data(), n);
+  }
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+constexpr const char* kValid =
+    "source: {plugin: sim, scenario: urban, duration_s: 3}\n"
+    "policy: {plugin: chi2}\n"
+    "sensors: {}\n";
+
+TEST(VilogProgram, RunOnAnUnknownKeyExits2NamingTheKeyAndLine) {
+  ScratchDir dir("cli_unknown_key");
+  const std::string config =
+      dir.write("bad.yaml", std::string(kValid) + "estimator:\n  widow: 10\n");
+  const Result r = runVilog("run " + config);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("estimator.widow"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("window"), std::string::npos) << "no suggestion: " << r.output;
+}
+
+TEST(VilogProgram, RunOnAWrongTypeExits2NamingTheKey) {
+  ScratchDir dir("cli_wrong_type");
+  const std::string config =
+      dir.write("bad.yaml", std::string(kValid) + "estimator: {window: twenty}\n");
+  const Result r = runVilog("run " + config);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("estimator.window"), std::string::npos) << r.output;
+}
+
+TEST(VilogProgram, RunOnAnUnknownPluginExits2NamingThePlugin) {
+  ScratchDir dir("cli_unknown_plugin");
+  std::string text = kValid;
+  text.replace(text.find("chi2"), 4, "chi_squared");
+  const Result r = runVilog("run " + dir.write("bad.yaml", text));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("chi_squared"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("policy.plugin"), std::string::npos) << r.output;
+}
+
+TEST(VilogProgram, RunOnAMissingFileExits2NamingIt) {
+  const Result r = runVilog("run /nonexistent/vilog.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/vilog.yaml"), std::string::npos) << r.output;
+}
+
+TEST(VilogProgram, RunOnAValidConfigSaysTheEstimatorIsNotBuiltAndExits3) {
+  ScratchDir dir("cli_valid");
+  const Result r = runVilog("run " + dir.write("ok.yaml", kValid));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("not built yet"), std::string::npos) << r.output;
+}
+
+TEST(VilogProgram, SimWritesADataSetAndExits0) {
+  ScratchDir dir("cli_sim");
+  const std::string config = dir.write(
+      "sim.yaml", "source: {plugin: sim, duration_s: 3}\nsensors:\n  imu0: {plugin: imu}\n");
+  const std::string out = (dir.path() / "data").string();
+  const Result r = runVilog("sim " + config + " --out " + out);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "data" / "dataset.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "data" / "imu0.csv"));
+}
+
+TEST(VilogProgram, BadCommandLineExits2) {
+  const Result r = runVilog("run");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(VilogProgram, PluginsListsThePoliciesFromTheirOwnLibraries) {
+  const Result r = runVilog("plugins");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"libvilog_plugin_chi2.so", "libvilog_plugin_keep_all.so",
+                           "libvilog_plugin_schedule.so"}) {
+    EXPECT_NE(r.output.find(name), std::string::npos) << name << "\n" << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace vilog::kernel

@@ -1,0 +1,85 @@
+// `vilog sim --out DIR` followed by `source: {plugin: folder, path: DIR}` must give the estimator
+// exactly what the live simulator gives it: the same measurements, bit for bit, in the same
+// order, and the same ground truth.
+#include "pipeline/dataset_export.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "pipeline/run_assembly.h"
+#include "pipeline_test_util.h"
+#include "plugin_host/plugin_call.h"
+#include "vilog/conformance/stream_digest.h"
+#include "vilog/errors.h"
+
+namespace vilog::kernel {
+namespace {
+
+using testing::ScratchDir;
+
+// Four sensors over the end of the static start and the first metres of motion; a small
+// LiDAR so that the test stays quick.
+constexpr const char* kSensors =
+    "sensors:\n"
+    "  imu0: {plugin: imu}\n"
+    "  cam0: {plugin: camera}\n"
+    "  lidar0: {plugin: lidar}\n"
+    "  gnss0: {plugin: gnss}\n";
+
+std::string simConfig() {
+  return std::string("source: {plugin: sim, scenario: urban, duration_s: 34, seed: 5, "
+                     "lidar: {beams: 4, columns: 128}}\n") +
+         kSensors;
+}
+
+conformance::StreamDigest digestOf(RunAssembly& run) {
+  conformance::StreamDigest digest;
+  Measurement m;
+  while (run.source->next(m)) digest.add(m);
+  for (const GroundTruthPose& pose : run.source->groundTruth()) digest.add(pose);
+  return digest;
+}
+
+TEST(DatasetExport, FolderReadsBackExactlyWhatTheSimulatorYields) {
+  ScratchDir dir("export_roundtrip");
+  const std::string sim_config = dir.write("sim.yaml", simConfig());
+  const std::string data = (dir.path() / "data").string();
+
+  RunAssembly writer_run = assembleRun(sim_config, {}, data, AssemblyScope::kSourceOnly);
+  const ExportProgress written = exportDataset(writer_run, data, {});
+  EXPECT_GT(written.measurements, 34u * 200u);
+  for (const char* file : {"dataset.yaml", "groundtruth.tum", "truth.yaml", "config.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(data) / file)) << file;
+  }
+
+  RunAssembly live = assembleRun(sim_config, {}, "", AssemblyScope::kSourceOnly);
+  openSource(live);
+  const conformance::StreamDigest live_digest = digestOf(live);
+
+  const std::string folder_config =
+      dir.write("folder.yaml", "source: {plugin: folder, path: data}\n" + std::string(kSensors));
+  RunAssembly replay = assembleRun(folder_config, {}, "", AssemblyScope::kSourceOnly);
+  openSource(replay);
+  const conformance::StreamDigest replay_digest = digestOf(replay);
+
+  EXPECT_EQ(live_digest.count(), replay_digest.count());
+  EXPECT_EQ(live_digest.value(), replay_digest.value());
+}
+
+TEST(DatasetExport, SensorADataSetCannotHoldIsAConfigError) {
+  ScratchDir dir("export_radar");
+  const std::string config = dir.write(
+      "sim.yaml", "source: {plugin: sim, duration_s: 3}\nsensors:\n  radar0: {plugin: radar}\n");
+  RunAssembly run = assembleRun(config, {}, "", AssemblyScope::kSourceOnly);
+  try {
+    exportDataset(run, (dir.path() / "data").string(), {});
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.keyPath(), "sensors.radar0.plugin");
+    EXPECT_NE(std::string(e.what()).find("sim.yaml:3"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vilog::kernel

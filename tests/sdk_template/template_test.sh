@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# template_test.sh BUILD_DIR TEMPLATE_DIR SCRATCH_DIR CMAKE
+set -euo pipefail
+build=$1 template=$2 scratch=$3 cmake=$4
+rm -rf "$scratch"
+mkdir -p "$scratch"
+"$cmake" --install "$build" --prefix "$scratch/prefix" > "$scratch/install.log"
+"$cmake" -S "$template" -B "$scratch/plugin" -G Ninja -DCMAKE_PREFIX_PATH="$scratch/prefix" \
+  > "$scratch/configure.log"
+"$cmake" --build "$scratch/plugin" > "$scratch/build.log"
+listing=$(VILOG_PLUGIN_PATH= LD_LIBRARY_PATH="$scratch/prefix/lib" \
+  "$scratch/prefix/bin/vilog" plugins --path "$scratch/plugin")
+echo "$listing"
+grep -q "max_share" <<< "$listing" || { echo "FAIL: max_share not listed"; exit 1; }
+params=$(LD_LIBRARY_PATH="$scratch/prefix/lib" \
+  "$scratch/prefix/bin/vilog" plugins --path "$scratch/plugin" --params max_share)
+echo "$params"
+grep -q "share" <<< "$params" || { echo "FAIL: parameter 'share' not shown"; exit 1; }
+# The installed plugins are found from the install's default folder, with no --path.
+installed=$(LD_LIBRARY_PATH="$scratch/prefix/lib" "$scratch/prefix/bin/vilog" plugins)
+grep -q "chi2" <<< "$installed" || { echo "FAIL: installed chi2 not found"; exit 1; }
+echo "PASS"
