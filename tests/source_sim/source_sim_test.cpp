@@ -142,8 +142,12 @@ TEST(SimCamera, DarknessEmptiesFramesAndTimeOffsetShiftsStamps) {
   for (const auto& m : drain(*source)) {
     const auto& f = std::get<FeatureFrame>(m.data);
     const double t_true = rel(*source, f.stamp) + 0.02;
-    if (t_true >= 2.0 && t_true <= 3.0) EXPECT_TRUE(f.features.empty());
-    if (t_true > 3.7) EXPECT_FALSE(f.features.empty());
+    if (t_true >= 2.0 && t_true <= 3.0) {
+      EXPECT_TRUE(f.features.empty());
+    }
+    if (t_true > 3.7) {
+      EXPECT_FALSE(f.features.empty());
+    }
     EXPECT_GE(t_true, 0.0);
   }
 }
@@ -236,7 +240,9 @@ TEST(SimSource, MergedStreamIsOrderedAndTiesFollowSensorOrder) {
     if (i == 0) continue;
     const Timestamp a = stampOf(all[i - 1].data), b = stampOf(all[i].data);
     ASSERT_LE(a, b);
-    if (a == b) EXPECT_LT(order.at(all[i - 1].sensor), order.at(all[i].sensor));
+    if (a == b) {
+      EXPECT_LT(order.at(all[i - 1].sensor), order.at(all[i].sensor));
+    }
   }
   EXPECT_EQ(count["imu0"], 601);
   EXPECT_EQ(count["cam0"], 31);
