@@ -20,6 +20,15 @@ function(vilog_add_plugin target)
     PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_compile_options(${target} PRIVATE -fno-gnu-unique)
   target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  # Export only the two symbols the plugin host reads. Without this, weak C++ template
+  # instantiations (std:: templates keep default visibility despite -fvisibility=hidden) can
+  # interpose on a NODELETE library's own copies (GeographicLib holds STB_GNU_UNIQUE symbols),
+  # which makes glibc keep the plugin loaded for ever.
+  set(version_script ${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
+  file(WRITE ${version_script}
+    "{\n  global: vilog_plugin_descriptor; vilog_create_plugin;\n  local: *;\n};\n")
+  target_link_options(${target} PRIVATE -Wl,--version-script=${version_script})
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${version_script})
   if(ARG_OUTPUT_DIRECTORY)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   elseif(DEFINED VILOG_PLUGIN_OUTPUT_DIR)

@@ -6,6 +6,7 @@
 #include "vilog/export.h"
 #include "vilog/factor.h"
 #include "vilog/ids.h"
+#include "vilog/pose.h"
 #include "vilog/time.h"
 
 namespace vilog {
@@ -36,6 +37,14 @@ class VILOG_API GraphAccess {
 
   /// Whether a factor is still in the graph (false once culled, retired or marginalised).
   virtual bool isActive(FactorId id) const = 0;
+
+  /// Re-expresses the whole estimate in a new world frame: x_new = T_new_old · x_old for every
+  /// keyframe's pose and velocity, and the marginalisation prior's linearisation point and
+  /// Jacobian rotated with them, so nothing jumps and nothing is re-initialised. For the GNSS
+  /// plugin's one-time heading alignment (the IMU's gravity-aligned frame has an unobservable
+  /// yaw until the platform moves). Only yaw rotations and translations keep gravity along z:
+  /// anything else is refused (false).
+  virtual bool transformWorld(const Pose& T_new_old) = 0;
 };
 
 /// The unit of change a sensor hands the graph once a window: its new factors, and the factors

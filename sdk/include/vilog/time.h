@@ -10,6 +10,9 @@ namespace vilog {
 /// sensor's clock; the kernel maps them onto the IMU clock as t_true = t_stamp + dt_sensor.
 using Timestamp = std::int64_t;
 
+/// "No limit": what readyUntil() returns for a sensor with nothing pending.
+inline constexpr Timestamp kTimestampMax = INT64_MAX;
+
 /// Nanoseconds to seconds (solver variables and files are in seconds).
 inline double toSeconds(Timestamp t) { return static_cast<double>(t) * 1e-9; }
 

@@ -10,13 +10,16 @@ namespace vilog {
 
 /// The navigation state at one instant, from IMU propagation.
 ///   T_w_b    body pose in the world frame; v_w velocity in w; omega_b angular rate in b (bias
-///   corrected); acc_w acceleration in w (gravity removed).
+///   corrected); acc_w acceleration in w (gravity removed); bias_accel, bias_gyro the bias
+///   estimate in force at that time (what a new keyframe's speed_bias block starts from).
 struct NavSample {
   Timestamp stamp = 0;
   Pose T_w_b;
   Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d acc_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();
 };
 
 /// Pre-integrated IMU deltas between t0 and t1 (eq. 4), at the linearisation biases, with their
@@ -44,8 +47,10 @@ class VILOG_API ImuPropagation : public Service {
   ~ImuPropagation() override;
   static constexpr const char* kName = "imu_propagation";
 
-  /// The state at `t`, inside the window or just after it (up to the newest IMU sample).
-  /// False when `t` is outside what the IMU data covers.
+  /// The state at `t`, inside the window or just after it (up to the newest IMU sample),
+  /// propagated from the nearest keyframe at or before `t` at its current estimate (before the
+  /// first keyframe exists: from the IMU plugin's initial state). False when `t` is outside what
+  /// the IMU data covers or the IMU is not initialised yet (e.g. the static start is not over).
   virtual bool navStateAt(Timestamp t, NavSample& out) const = 0;
 
   /// Pre-integrated deltas between t0 < t1 at the current bias estimate. False when the IMU
