@@ -1,0 +1,54 @@
+#pragma once
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "imu_noise.h"
+#include "preintegration.h"
+#include "vilog/measurements/imu_sample.h"
+#include "vilog/time.h"
+
+namespace vilog::imu {
+
+/// The IMU readings kept for pre-integration and propagation, in strictly increasing stamp
+/// order (the caller validates them). Readings between samples are linearly interpolated.
+class ImuBuffer {
+ public:
+  /// Appends a reading whose stamp is after the newest one (the caller checks).
+  void push(const ImuSample& sample) { samples_.push_back(sample); }
+  bool empty() const { return samples_.empty(); }
+  std::size_t size() const { return samples_.size(); }
+  Timestamp oldest() const { return samples_.front().stamp; }
+  Timestamp newest() const { return samples_.back().stamp; }
+  const std::deque<ImuSample>& samples() const { return samples_; }
+
+  /// Whether [t0, t1] lies inside the readings.
+  bool covers(Timestamp t0, Timestamp t1) const;
+
+  /// The reading at t (linear interpolation between the readings around it), or nothing when t
+  /// is outside the buffer.
+  std::optional<ImuSample> at(Timestamp t) const;
+
+  /// The readings of [t0, t1] (t0 <= t1): an interpolated reading at t0, every reading strictly
+  /// inside, an interpolated one at t1. Empty when the buffer does not cover the interval.
+  std::vector<ImuSample> between(Timestamp t0, Timestamp t1) const;
+
+  /// Pre-integrates [t0, t1] at the given biases (mid-point between consecutive readings of
+  /// between()), or nothing when the buffer does not cover it. `with_covariance` false: the
+  /// deltas only (see Preintegration).
+  std::optional<Preintegration> preintegrate(Timestamp t0, Timestamp t1, const ImuNoise& noise,
+                                             const Eigen::Vector3d& bias_accel,
+                                             const Eigen::Vector3d& bias_gyro,
+                                             bool with_covariance = true) const;
+
+  /// Drops the readings no longer needed for times at or after t (keeps the last one at or
+  /// before t).
+  void dropBefore(Timestamp t);
+
+ private:
+  std::deque<ImuSample> samples_;
+};
+
+}  // namespace vilog::imu

@@ -1,0 +1,174 @@
+#include "preintegration.h"
+
+#include <cmath>
+
+#include "vilog/constants.h"
+#include "vilog/so3.h"
+
+namespace vilog::imu {
+namespace {
+
+// Error-state indices.
+constexpr int kTheta = 0;
+constexpr int kVel = 3;
+constexpr int kPos = 6;
+constexpr int kBa = 9;
+constexpr int kBg = 12;
+
+}  // namespace
+
+Preintegration::Preintegration(const ImuNoise& noise, const Eigen::Vector3d& bias_accel,
+                               const Eigen::Vector3d& bias_gyro, bool with_covariance)
+    : noise_(noise), with_covariance_(with_covariance), bias_accel_(bias_accel),
+      bias_gyro_(bias_gyro) {}
+
+void Preintegration::reset() {
+  sum_dt_ = 0.0;
+  dq_.setIdentity();
+  dv_.setZero();
+  dp_.setZero();
+  jacobian_.setIdentity();
+  covariance_.setZero();
+}
+
+void Preintegration::integrate(double dt, const Eigen::Vector3d& gyro0,
+                               const Eigen::Vector3d& accel0, const Eigen::Vector3d& gyro1,
+                               const Eigen::Vector3d& accel1) {
+  intervals_.push_back(Interval{dt, gyro0, accel0, gyro1, accel1});
+  propagate(intervals_.back());
+}
+
+void Preintegration::reintegrate(const Eigen::Vector3d& bias_accel,
+                                 const Eigen::Vector3d& bias_gyro) {
+  bias_accel_ = bias_accel;
+  bias_gyro_ = bias_gyro;
+  reset();
+  for (const Interval& interval : intervals_) propagate(interval);
+}
+
+void Preintegration::propagate(const Interval& in) {
+  const double dt = in.dt;
+  if (dt <= 0.0) return;
+  using Eigen::Matrix3d;
+  using Eigen::Vector3d;
+  const Vector3d omega = 0.5 * (in.gyro0 + in.gyro1) - bias_gyro_;
+  const Vector3d theta = omega * dt;
+  const Eigen::Quaterniond dq_step = so3::exp(theta);
+  const Matrix3d R_k = dq_.toRotationMatrix();
+  const Eigen::Quaterniond dq_next = (dq_ * dq_step).normalized();
+  const Matrix3d R_k1 = dq_next.toRotationMatrix();
+  const Vector3d a0 = in.accel0 - bias_accel_;
+  const Vector3d a1 = in.accel1 - bias_accel_;
+  const Vector3d a_mid = 0.5 * (R_k * a0 + R_k1 * a1);
+  const double half_dt2 = 0.5 * dt * dt;
+  if (!with_covariance_) {
+    dp_ += dv_ * dt + a_mid * half_dt2;
+    dv_ += a_mid * dt;
+    dq_ = dq_next;
+    sum_dt_ += dt;
+    return;
+  }
+
+  // Linearised error propagation: x' = F x + G n, n = [n_g, n_a, w_ba, w_bg].
+  const Matrix3d dR_t = dq_step.toRotationMatrix().transpose();
+  const Matrix3d Jr = so3::rightJacobian(theta);
+  const Matrix3d a1_hat = so3::hat(a1);
+  const Matrix3d da_dtheta = -0.5 * (R_k * so3::hat(a0) + R_k1 * a1_hat * dR_t);
+  const Matrix3d da_dba = -0.5 * (R_k + R_k1);
+  const Matrix3d da_dbg = 0.5 * R_k1 * a1_hat * Jr * dt;
+
+  // F = I except in the rows of δθ, δv, δp (3 × 3 blocks below); F·M is applied block-row
+  // by block-row instead of as a dense 15 × 15 product.
+  const Matrix3d F_tt = dR_t, F_tg = -Jr * dt;
+  const Matrix3d F_vt = da_dtheta * dt, F_va = da_dba * dt, F_vg = da_dbg * dt;
+  const Matrix3d F_pt = da_dtheta * half_dt2, F_pv = Matrix3d::Identity() * dt;
+  const Matrix3d F_pa = da_dba * half_dt2, F_pg = da_dbg * half_dt2;
+  auto applyF = [&](const Eigen::Matrix<double, 15, 15>& M) {
+    Eigen::Matrix<double, 15, 15> out = M;
+    out.middleRows<3>(kTheta) = F_tt * M.middleRows<3>(kTheta) + F_tg * M.middleRows<3>(kBg);
+    out.middleRows<3>(kVel) += F_vt * M.middleRows<3>(kTheta) + F_va * M.middleRows<3>(kBa) +
+                               F_vg * M.middleRows<3>(kBg);
+    out.middleRows<3>(kPos) += F_pt * M.middleRows<3>(kTheta) + F_pv * M.middleRows<3>(kVel) +
+                               F_pa * M.middleRows<3>(kBa) + F_pg * M.middleRows<3>(kBg);
+    return out;
+  };
+
+  // The mid-point average of the gyro (and of the rotated specific force) over the interval
+  // is taken as one white-noise sample of variance σ²/Δt: summed over the intervals this gives
+  // the continuous-time variance σ² Δt_ij (treating the two end samples as independent would
+  // halve it). Noise n = [n_g, n_a, w_ba, w_bg] enters through G (blocks below).
+  const Matrix3d da_dng = -0.5 * R_k1 * a1_hat * Jr * dt;
+  const Matrix3d da_dna = 0.5 * (R_k + R_k1);
+  const double sg = noise_.gyroscope_noise_density, sa = noise_.accelerometer_noise_density;
+  const double rg = noise_.gyroscope_random_walk, ra = noise_.accelerometer_random_walk;
+  const double qg = sg * sg / dt, qa = sa * sa / dt, qba = ra * ra * dt, qbg = rg * rg * dt;
+  Eigen::Matrix<double, 9, 3> Gg, Ga;  // rows δθ, δv, δp of the gyro and accel noise columns
+  Gg << Jr * dt, da_dng * dt, da_dng * half_dt2;
+  Ga << Matrix3d::Zero(), da_dna * dt, da_dna * half_dt2;
+  const Eigen::Matrix<double, 15, 15> FP = applyF(covariance_);
+  covariance_ = applyF(FP.transpose());  // F P Fᵀ = (F (F P)ᵀ)ᵀ, symmetric
+  covariance_.topLeftCorner<9, 9>() += qg * Gg * Gg.transpose() + qa * Ga * Ga.transpose();
+  covariance_.block<3, 3>(kBa, kBa).diagonal().array() += qba;
+  covariance_.block<3, 3>(kBg, kBg).diagonal().array() += qbg;
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  jacobian_ = applyF(jacobian_);
+
+  dp_ += dv_ * dt + a_mid * half_dt2;
+  dv_ += a_mid * dt;
+  dq_ = dq_next;
+  sum_dt_ += dt;
+}
+
+Eigen::Quaterniond Preintegration::correctedDeltaQ(const Eigen::Vector3d& bias_gyro) const {
+  return (dq_ * so3::exp(dqDbg() * (bias_gyro - bias_gyro_))).normalized();
+}
+
+Eigen::Vector3d Preintegration::correctedDeltaV(const Eigen::Vector3d& bias_accel,
+                                                const Eigen::Vector3d& bias_gyro) const {
+  return dv_ + dvDba() * (bias_accel - bias_accel_) + dvDbg() * (bias_gyro - bias_gyro_);
+}
+
+Eigen::Vector3d Preintegration::correctedDeltaP(const Eigen::Vector3d& bias_accel,
+                                                const Eigen::Vector3d& bias_gyro) const {
+  return dp_ + dpDba() * (bias_accel - bias_accel_) + dpDbg() * (bias_gyro - bias_gyro_);
+}
+
+bool Preintegration::biasMovedBeyond(const Eigen::Vector3d& bias_accel,
+                                     const Eigen::Vector3d& bias_gyro, double accel_threshold,
+                                     double gyro_threshold) const {
+  return (bias_accel - bias_accel_).cwiseAbs().maxCoeff() > accel_threshold ||
+         (bias_gyro - bias_gyro_).cwiseAbs().maxCoeff() > gyro_threshold;
+}
+
+NavState Preintegration::predict(const NavState& s) const {
+  const Eigen::Vector3d g_w(0.0, 0.0, kGravity);
+  const double T = sum_dt_;
+  NavState out = s;
+  const Eigen::Quaterniond dq = correctedDeltaQ(s.bias_gyro);
+  const Eigen::Vector3d dv = correctedDeltaV(s.bias_accel, s.bias_gyro);
+  const Eigen::Vector3d dp = correctedDeltaP(s.bias_accel, s.bias_gyro);
+  out.q_w_b = (s.q_w_b * dq).normalized();
+  out.v_w = s.v_w - g_w * T + s.q_w_b * dv;
+  out.p_w_b = s.p_w_b + s.v_w * T - 0.5 * g_w * T * T + s.q_w_b * dp;
+  return out;
+}
+
+PreintegratedDelta Preintegration::toDelta(Timestamp t0, Timestamp t1) const {
+  PreintegratedDelta d;
+  d.t0 = t0;
+  d.t1 = t1;
+  d.dq = dq_;
+  d.dv = dv_;
+  d.dp = dp_;
+  d.bias_accel = bias_accel_;
+  d.bias_gyro = bias_gyro_;
+  d.dq_dbg = dqDbg();
+  d.dv_dba = dvDba();
+  d.dv_dbg = dvDbg();
+  d.dp_dba = dpDba();
+  d.dp_dbg = dpDbg();
+  d.covariance = covariance_;
+  return d;
+}
+
+}  // namespace vilog::imu
