@@ -76,9 +76,22 @@ TEST(VilogProgram, RunOnAMissingFileExits2NamingIt) {
   EXPECT_NE(r.output.find("/nonexistent/vilog.yaml"), std::string::npos) << r.output;
 }
 
-TEST(VilogProgram, RunOnAValidConfigSaysTheEstimatorIsNotBuiltAndExits3) {
-  ScratchDir dir("cli_valid");
-  const Result r = runVilog("run " + dir.write("ok.yaml", kValid));
+TEST(VilogProgram, RunWithoutAnImuSensorExits2NamingSensors) {
+  ScratchDir dir("cli_no_imu");
+  const Result r =
+      runVilog("run " + dir.write("no_imu.yaml", kValid) + " --out " + (dir.path() / "o").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'sensors'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("IMU"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "o")) << "nothing is written on a bad config";
+}
+
+TEST(VilogProgram, SimBagIsNotBuiltYetAndExits3) {
+  ScratchDir dir("cli_bag");
+  const std::string config = dir.write(
+      "sim.yaml", "source: {plugin: sim, duration_s: 3}\nsensors:\n  imu0: {plugin: imu}\n");
+  const Result r = runVilog("sim " + config + " --out " + (dir.path() / "d").string() +
+                            " --bag " + (dir.path() / "x.bag").string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("not built yet"), std::string::npos) << r.output;
 }

@@ -12,7 +12,7 @@ namespace {
 
 using testing::ScratchDir;
 
-// A config with no sensors, so it needs only plugins that exist today (a source, a policy).
+// A config with one IMU sensor (the one modality every run needs).
 constexpr const char* kBase =
     "source:\n"                        // line 1
     "  plugin: sim\n"                  // line 2
@@ -21,8 +21,9 @@ constexpr const char* kBase =
     "policy:\n"                        // line 5
     "  plugin: chi2\n"                 // line 6
     "  confidence: 0.99\n"             // line 7
-    "sensors: {}\n"                    // line 8
-    "output: {dir: out/x}\n";          // line 9
+    "sensors:\n"                       // line 8
+    "  imu0: {plugin: imu}\n"          // line 9
+    "output: {dir: out/x}\n";          // line 10
 
 std::string messageOf(const std::string& config, const std::vector<std::string>& sets = {}) {
   try {
@@ -39,7 +40,8 @@ TEST(RunAssembly, ValidConfigIsConfiguredWithEveryDefaultFilledIn) {
   RunAssembly run = assembleRun(config, {}, "", AssemblyScope::kEverything);
   ASSERT_TRUE(run.source);
   ASSERT_TRUE(run.policy);
-  EXPECT_TRUE(run.sensors.empty());
+  ASSERT_EQ(run.sensors.size(), 1u);
+  EXPECT_EQ(run.sensors[0].node.instance, "imu0");
   // The plugins' own defaults are in the effective config.
   EXPECT_DOUBLE_EQ(run.effective["policy"]["frame_reject_ratio"].as<double>(), 0.5);
   EXPECT_EQ(run.effective["estimator"]["window"].as<int>(), 20);
@@ -93,7 +95,7 @@ TEST(RunAssembly, WrongTypeFromSetSaysSo) {
 TEST(RunAssembly, UnknownSensorPluginNamesTheSensor) {
   ScratchDir dir("assembly_sensor");
   std::string text = kBase;
-  text.replace(text.find("sensors: {}"), 11, "sensors:\n  imu9: {plugin: no_such_imu}");
+  text.replace(text.find("imu0: {plugin: imu}"), 19, "imu9: {plugin: no_such_imu}");
   const std::string message = messageOf(dir.write("run.yaml", text));
   EXPECT_NE(message.find("sensors.imu9.plugin"), std::string::npos) << message;
   EXPECT_NE(message.find("run.yaml:9"), std::string::npos) << message;
@@ -102,13 +104,22 @@ TEST(RunAssembly, UnknownSensorPluginNamesTheSensor) {
 TEST(RunAssembly, SourceOnlyScopeDoesNotNeedSensorPlugins) {
   ScratchDir dir("assembly_source_only");
   std::string text = kBase;
-  text.replace(text.find("sensors: {}"), 11, "sensors:\n  imu0: {plugin: imu}");
+  text.replace(text.find("plugin: imu}"), 12, "plugin: not_built_imu}");
   RunAssembly run =
       assembleRun(dir.write("run.yaml", text), {}, "", AssemblyScope::kSourceOnly);
   ASSERT_EQ(run.source_context.sensors.size(), 1u);
   EXPECT_EQ(run.source_context.sensors[0].name, "imu0");
-  EXPECT_EQ(run.source_context.sensors[0].plugin, "imu");
+  EXPECT_EQ(run.source_context.sensors[0].plugin, "not_built_imu");
   EXPECT_FALSE(run.sensors[0].plugin);
+}
+
+TEST(RunAssembly, ARunWithoutAnImuSensorIsAConfigError) {
+  ScratchDir dir("assembly_no_imu");
+  std::string text = kBase;
+  text.replace(text.find("sensors:\n  imu0: {plugin: imu}\n"), 30, "sensors: {}\n");
+  const std::string message = messageOf(dir.write("run.yaml", text));
+  EXPECT_NE(message.find("key 'sensors'"), std::string::npos) << message;
+  EXPECT_NE(message.find("found 0"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ set_tests_properties(conformance.write_fixture_dataset PROPERTIES
   FIXTURES_SETUP vilog_fixture_dataset LABELS "unit;conformance")
 configure_file(folder_fixture.yaml.in ${CMAKE_CURRENT_BINARY_DIR}/folder_fixture.yaml @ONLY)
 
-foreach(plugin chi2 keep_all schedule sim folder)
+foreach(plugin chi2 keep_all schedule sim folder gnss imu)
   set(args $<TARGET_FILE:vilog_plugin_${plugin}>)
   if(plugin STREQUAL "folder")
     list(APPEND args --fixture ${CMAKE_CURRENT_BINARY_DIR}/folder_fixture.yaml)

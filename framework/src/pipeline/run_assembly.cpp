@@ -88,6 +88,22 @@ RunAssembly assembleRun(const std::string& config_path,
         SensorRequest{node.instance, node.plugin, node.topic, YAML::Clone(config)});
     run.sensors.push_back(std::move(instance));
   }
+  if (scope == AssemblyScope::kEverything) {
+    // IMU factors are the spine of every topology (they are never culled): exactly one sensor
+    // must make them.
+    int imu_sensors = 0;
+    for (const SensorInstance& sensor : run.sensors) {
+      if (callPlugin(sensor.node.path, "modality()", [&] { return sensor.plugin->modality(); }) ==
+          modality::kImu) {
+        ++imu_sensors;
+      }
+    }
+    if (imu_sensors != 1) {
+      throw run.document.withLocation(ConfigError(
+          "sensors", "exactly one IMU sensor (a plugin of modality I, e.g. `plugin: imu`), found " +
+                         std::to_string(imu_sensors)));
+    }
+  }
   run.source_context.config_dir = run.document.configDir();
   run.source_context.log = run.loggers.front().get();  // the source's, made first
   return run;

@@ -1,0 +1,679 @@
+#include "graph/graph_manager.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <Eigen/Eigenvalues>
+#include <spdlog/spdlog.h>
+
+#include "graph/factor_cost_function.h"
+#include "graph/graph_batches.h"
+#include "graph/linear_system.h"
+#include "graph/topology.h"
+#include "plugin_host/plugin_call.h"
+#include "state/problem_options.h"
+#include "state/state_registry.h"
+#include "vilog/services/imu_propagation.h"
+#include "vilog/so3.h"
+#include "vilog/state_names.h"
+
+namespace vilog::kernel {
+namespace {
+
+constexpr const char* kKernelOwner = "kernel";
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::string sensorPath(const std::string& name) { return "sensors." + name; }
+
+}  // namespace
+
+GraphManager::GraphManager(StateRegistryImpl& states, const ServiceRegistry& services,
+                           GraphOptions options, std::shared_ptr<ElasticPolicy> policy,
+                           const Logger* log)
+    : states_(states),
+      services_(services),
+      options_(std::move(options)),
+      policy_(std::move(policy)),
+      log_(log),
+      problem_(std::make_unique<ceres::Problem>(windowProblemOptions())) {}
+
+GraphManager::~GraphManager() = default;
+
+ceres::Problem& GraphManager::problem() { return *problem_; }
+
+void GraphManager::warn(const std::string& message) const {
+  if (log_ != nullptr) {
+    log_->warn(message);
+  } else {
+    spdlog::warn("[graph] {}", message);
+  }
+}
+
+void GraphManager::addSensor(const std::string& name, std::shared_ptr<SensorPlugin> plugin) {
+  if (!plugin) throw std::invalid_argument("graph manager: null sensor '" + name + "'");
+  const Modality letter =
+      callPlugin(sensorPath(name), "modality()", [&] { return plugin->modality(); });
+  sensors_.push_back(Sensor{name, std::move(plugin), letter});
+}
+
+void GraphManager::fail(const std::string& sensor, Modality modality, const std::string& reason) {
+  if (failed_.insert(sensor).second) {
+    if (log_ != nullptr) {
+      log_->error("sensor '" + sensor + "' failed in window " + std::to_string(window_index_) +
+                  ": " + reason);
+    } else {
+      spdlog::error("[graph] sensor '{}' failed in window {}: {}", sensor, window_index_, reason);
+    }
+  }
+  if (std::find(failed_modalities_.begin(), failed_modalities_.end(), modality) ==
+      failed_modalities_.end()) {
+    failed_modalities_.push_back(modality);
+  }
+}
+
+void GraphManager::markFailed(const std::string& sensor, const std::string& reason) {
+  for (const Sensor& s : sensors_) {
+    if (s.name == sensor) {
+      fail(s.name, s.modality, reason);
+      return;
+    }
+  }
+  warn("markFailed: unknown sensor '" + sensor + "'");
+}
+
+// --- keyframes ---
+
+void GraphManager::notifyKeyframe(const KeyframeInfo& info) {
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    try {
+      callPlugin(sensorPath(s.name), "onKeyframe()", [&] { s.plugin->onKeyframe(info); });
+    } catch (const std::exception& e) {
+      fail(s.name, s.modality, e.what());
+    }
+  }
+}
+
+KeyframeId GraphManager::createKeyframe(Timestamp t) {
+  const std::shared_ptr<ImuPropagation> propagation = services_.get<ImuPropagation>();
+  if (!propagation) return kNoKeyframe;
+  NavSample sample;
+  bool ok = false;
+  try {
+    ok = callPlugin("imu_propagation", "navStateAt()",
+                    [&] { return propagation->navStateAt(t, sample); });
+  } catch (const std::exception& e) {
+    warn(std::string("IMU propagation failed at ") + formatSeconds(t) + ": " + e.what());
+    return kNoKeyframe;
+  }
+  if (!ok) return kNoKeyframe;
+  double pose[state_names::kPoseSize];
+  Pose T_w_b(sample.T_w_b.p, sample.T_w_b.q.normalized());
+  T_w_b.toArray(pose);
+  double speed_bias[state_names::kSpeedBiasSize];
+  for (int i = 0; i < 3; ++i) {
+    speed_bias[i] = sample.v_w[i];
+    speed_bias[3 + i] = sample.bias_accel[i];
+    speed_bias[6 + i] = sample.bias_gyro[i];
+  }
+  for (double v : pose) {
+    if (!std::isfinite(v)) return kNoKeyframe;
+  }
+  for (double v : speed_bias) {
+    if (!std::isfinite(v)) return kNoKeyframe;
+  }
+  const KeyframeInfo info = keyframes_.add(t);
+  states_.create(state_names::navPose(info.id), ManifoldKind::kPose, 0, pose, kKernelOwner,
+                 info.id);
+  states_.create(state_names::navSpeedBias(info.id), ManifoldKind::kEuclidean,
+                 state_names::kSpeedBiasSize, speed_bias, kKernelOwner, info.id);
+  notifyKeyframe(info);
+  return info.id;
+}
+
+KeyframeId GraphManager::requestNavState(Timestamp t, Timestamp tolerance) {
+  if (tolerance < 0) tolerance = 0;
+  if (const auto near = keyframes_.nearest(t, tolerance)) return near->id;
+  if (!keyframes_.empty() && t < keyframes_.oldest().stamp) return kNoKeyframe;
+  return createKeyframe(t);
+}
+
+KeyframeId GraphManager::scheduleKeyframe(Timestamp stream_time) {
+  if (keyframes_.empty()) return createKeyframe(stream_time);
+  const KeyframeInfo newest = keyframes_.newest();
+  if (stream_time <= newest.stamp) return kNoKeyframe;
+  const Timestamp elapsed = stream_time - newest.stamp;
+  if (elapsed < options_.keyframe.min_interval) return kNoKeyframe;
+  if (elapsed >= options_.keyframe.max_interval) return createKeyframe(stream_time);
+  if (options_.keyframe.min_translation_m <= 0.0 && options_.keyframe.min_rotation_rad <= 0.0) {
+    return createKeyframe(stream_time);
+  }
+  if (last_motion_check_ > newest.stamp &&
+      stream_time - last_motion_check_ < options_.keyframe.motion_check_interval) {
+    return kNoKeyframe;
+  }
+  last_motion_check_ = stream_time;
+  const std::shared_ptr<ImuPropagation> propagation = services_.get<ImuPropagation>();
+  if (!propagation) return kNoKeyframe;
+  NavSample sample;
+  bool ok = false;
+  try {
+    ok = callPlugin("imu_propagation", "navStateAt()",
+                    [&] { return propagation->navStateAt(stream_time, sample); });
+  } catch (const std::exception& e) {
+    warn(std::string("IMU propagation failed: ") + e.what());
+    return kNoKeyframe;
+  }
+  if (!ok) return kNoKeyframe;
+  const Pose T_w_k = Pose::fromArray(states_.find(state_names::navPose(newest.id)));
+  const double translation = (sample.T_w_b.p - T_w_k.p).norm();
+  const double rotation = so3::log(sample.T_w_b.q.normalized() * T_w_k.q.conjugate()).norm();
+  if (translation >= options_.keyframe.min_translation_m ||
+      rotation >= options_.keyframe.min_rotation_rad) {
+    return createKeyframe(stream_time);
+  }
+  return kNoKeyframe;
+}
+
+bool GraphManager::hasPendingKeyframes() const {
+  return keyframes_.created() > created_at_last_solve_ && !keyframes_.empty();
+}
+
+bool GraphManager::readyToSolve(Timestamp stream_time) {
+  if (!hasPendingKeyframes()) return false;
+  const Timestamp newest = keyframes_.newest().stamp;
+  if (newest > stream_time) return false;
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    Timestamp ready = kTimestampMax;
+    try {
+      ready = callPlugin(sensorPath(s.name), "readyUntil()", [&] { return s.plugin->readyUntil(); });
+    } catch (const std::exception& e) {
+      fail(s.name, s.modality, e.what());
+      continue;
+    }
+    if (newest > ready) return false;
+  }
+  return true;
+}
+
+// --- factors and blocks ---
+
+FactorId GraphManager::addFactor(const std::string& owner, std::shared_ptr<const Factor> factor) {
+  if (!factor) throw std::invalid_argument("graph manager: '" + owner + "' added a null factor");
+  if (factors_.wasCulled(factor.get())) {
+    warn("'" + owner + "' re-added a factor the policy culled (modality '" +
+         std::string(1, factor->modality()) + "', keyframe " +
+         std::to_string(factor->keyframe()) + "): refused, culling is sticky");
+    return factors_.reserveInactive();
+  }
+  for (const std::string& name : factor->blocks()) {
+    const BlockInfo* info = states_.info(name);
+    if (info == nullptr) {
+      throw std::invalid_argument("'" + owner + "' added a factor on unknown block '" + name +
+                                  "'");
+    }
+    if (info->status == BlockStatus::kMarginalized) {
+      throw std::invalid_argument("'" + owner + "' added a factor on marginalised block '" +
+                                  name + "'");
+    }
+  }
+  auto cost = std::make_unique<FactorCostFunction>(factor, states_);
+  const std::vector<double*> parameters = gatherParameterBlocks(*factor, states_);
+  for (const std::string& name : factor->blocks()) registerBlock(name);
+  ceres::ResidualBlockId residual = problem_->AddResidualBlock(cost.release(), nullptr, parameters);
+  return factors_.add(std::move(factor), owner, residual);
+}
+
+void GraphManager::retireFactor(const std::string& owner, FactorId id) {
+  const FactorEntry* entry = factors_.find(id);
+  if (entry == nullptr) return;  // already culled, retired or marginalised
+  if (entry->owner != owner) {
+    warn("'" + owner + "' tried to retire factor " + std::to_string(id) + " of '" + entry->owner +
+         "': ignored");
+    return;
+  }
+  removeActiveFactor(id, FactorExit::kRetired);
+}
+
+void GraphManager::removeActiveFactor(FactorId id, FactorExit why) {
+  const FactorEntry* entry = factors_.find(id);
+  if (entry == nullptr) return;
+  problem_->RemoveResidualBlock(entry->residual_block);
+  factors_.remove(id, why);
+}
+
+void GraphManager::registerBlock(const std::string& name) {
+  if (in_problem_.insert(name).second) states_.registerOn(name, *problem_);
+}
+
+void GraphManager::removeBlock(const std::string& name) {
+  const BlockInfo* info = states_.info(name);
+  if (info == nullptr) return;
+  if (in_problem_.erase(name)) problem_->RemoveParameterBlock(states_.find(name));
+  states_.markMarginalized(name);
+  states_.remove(name);
+}
+
+void GraphManager::reapplyStatus() {
+  for (const std::string& name : in_problem_) states_.registerOn(name, *problem_);
+}
+
+std::vector<FactorId> GraphManager::priorIds() const {
+  std::vector<FactorId> ids;
+  for (const auto& [id, entry] : factors_.active()) {
+    if (entry.owner == kKernelOwner &&
+        dynamic_cast<const MarginalizationPrior*>(entry.factor.get()) != nullptr) {
+      ids.push_back(id);
+    }
+  }
+  return ids;
+}
+
+std::shared_ptr<const MarginalizationPrior> GraphManager::prior() const {
+  const std::vector<FactorId> ids = priorIds();
+  if (ids.empty()) return nullptr;
+  return std::dynamic_pointer_cast<const MarginalizationPrior>(factors_.find(ids.back())->factor);
+}
+
+// --- the solve ---
+
+void GraphManager::runSolver(int iterations) {
+  if (iterations <= 0 || problem_->NumResidualBlocks() == 0) return;
+  ceres::Solver::Options solver;
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  bool has_features = false;
+  for (const std::string& name : in_problem_) {
+    if (startsWith(name, "feat/")) {
+      has_features = true;
+      break;
+    }
+  }
+  // Sparse Cholesky when Ceres has a sparse library (the window's Jacobian is block-banded:
+  // dense normal equations cost O(n³) of the whole window per iteration); Schur elimination of
+  // the features when there are any.
+  const bool sparse = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE);
+  if (has_features) {
+    solver.linear_solver_type = sparse ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  } else {
+    solver.linear_solver_type = sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  }
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) && sparse) {
+    solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  }
+  solver.max_num_iterations = iterations;
+  solver.num_threads = options_.threads;
+  solver.function_tolerance = options_.function_tolerance;
+  solver.gradient_tolerance = options_.gradient_tolerance;
+  solver.parameter_tolerance = options_.parameter_tolerance;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, problem_.get(), &summary);
+  if (summary.termination_type == ceres::FAILURE) {
+    warn("window " + std::to_string(window_index_) + ": solver failed: " + summary.message);
+  }
+}
+
+void GraphManager::cull(WindowRecord& record) {
+  if (!policy_) return;
+  std::vector<FactorResidual> input;
+  input.reserve(factors_.active().size());
+  for (const auto& [id, entry] : factors_.active()) {
+    FactorResidual r;
+    r.id = id;
+    r.modality = entry.factor->modality();
+    r.keyframe = entry.factor->keyframe();
+    const auto kf = keyframes_.find(r.keyframe);
+    r.stamp = kf ? kf->stamp : 0;
+    r.dim = entry.factor->residualDim();
+    try {
+      r.d2 = squaredWhitenedResidual(*entry.factor, states_);
+    } catch (const std::exception&) {
+      r.d2 = std::numeric_limits<double>::infinity();
+    }
+    input.push_back(r);
+  }
+  const PolicyWindow window{window_index_, keyframes_.oldest().stamp, keyframes_.newest().stamp};
+  PolicyDecision decision;
+  try {
+    decision = callPlugin("policy", "decide()", [&] { return policy_->decide(input, window); });
+  } catch (const std::exception& e) {
+    warn("window " + std::to_string(window_index_) + ": the policy failed, nothing culled: " +
+         e.what());
+    return;
+  }
+  for (FactorId id : decision.remove) {
+    const FactorEntry* entry = factors_.find(id);
+    if (entry == nullptr) {
+      warn("the policy removed factor " + std::to_string(id) + ", which is not active: ignored");
+      continue;
+    }
+    const Modality m = entry->factor->modality();
+    if (m == modality::kImu || m == modality::kPrior) {
+      warn("the policy removed factor " + std::to_string(id) + " of modality '" +
+           std::string(1, m) + "': refused (IMU and prior factors are never culled)");
+      continue;
+    }
+    removeActiveFactor(id, FactorExit::kCulled);
+  }
+  record.degraded = decision.degraded;
+}
+
+void GraphManager::countFactors(std::map<Modality, int>& counts) const {
+  counts.clear();
+  for (const auto& [id, entry] : factors_.active()) ++counts[entry.factor->modality()];
+}
+
+std::string GraphManager::topologyOfNewest() const {
+  if (keyframes_.empty()) return "";
+  const KeyframeId newest = keyframes_.newest().id;
+  const std::string pose = state_names::navPose(newest);
+  const std::string speed_bias = state_names::navSpeedBias(newest);
+  std::set<Modality> active;
+  for (const auto& [id, entry] : factors_.active()) {
+    const Modality m = entry.factor->modality();
+    if (m == modality::kPrior || active.count(m)) continue;
+    if (std::find(failed_modalities_.begin(), failed_modalities_.end(), m) !=
+        failed_modalities_.end()) {
+      continue;
+    }
+    bool on_newest = entry.factor->keyframe() == newest;
+    for (const std::string& b : entry.factor->blocks()) {
+      on_newest = on_newest || b == pose || b == speed_bias;
+    }
+    if (on_newest) active.insert(m);
+  }
+  return topologyString(active);
+}
+
+KeyframeEstimate GraphManager::estimateOf(const KeyframeInfo& info) const {
+  KeyframeEstimate estimate;
+  estimate.id = info.id;
+  estimate.stamp = info.stamp;
+  if (const double* pose = states_.find(state_names::navPose(info.id))) {
+    estimate.T_w_b = Pose::fromArray(pose);
+  }
+  return estimate;
+}
+
+std::vector<KeyframeEstimate> GraphManager::windowEstimates() const {
+  std::vector<KeyframeEstimate> out;
+  for (const KeyframeInfo& k : keyframes_.all()) out.push_back(estimateOf(k));
+  return out;
+}
+
+void GraphManager::computeObservability(WindowRecord& record) {
+  record.calib_rank = -1;
+  record.calib_min_eigenvalue = 0.0;
+  // Order: features (uncoupled with one another: eliminated one by one), the other states,
+  // then the calibration states Λ_θ is about.
+  std::vector<std::string> features;
+  std::vector<std::string> calib;
+  std::vector<std::string> others;
+  for (const std::string& name : states_.names()) {
+    if (!in_problem_.count(name)) continue;
+    const BlockInfo* info = states_.info(name);
+    if (info->status != BlockStatus::kActive) continue;
+    if (startsWith(name, "calib/")) {
+      calib.push_back(name);
+    } else if (startsWith(name, "feat/")) {
+      features.push_back(name);
+    } else {
+      others.push_back(name);
+    }
+  }
+  if (calib.empty()) return;
+  std::vector<const Factor*> factors;
+  for (const auto& [id, entry] : factors_.active()) factors.push_back(entry.factor.get());
+  std::vector<std::string> order = features;
+  order.insert(order.end(), others.begin(), others.end());
+  order.insert(order.end(), calib.begin(), calib.end());
+  LinearSystem system;
+  linearize(factors, states_, order, system);
+  Eigen::MatrixXd H = system.H;
+  Eigen::VectorXd g = system.g;
+  int m = 0;  // dimensions still to eliminate before Λ_θ
+  for (std::size_t i = 0; i < features.size() + others.size(); ++i) m += system.tangent_sizes[i];
+  if (!features.empty() && eliminateUncoupledBlocks(system, static_cast<int>(features.size()),
+                                                    options_.eigen_threshold, H, g)) {
+    for (std::size_t i = 0; i < features.size(); ++i) m -= system.tangent_sizes[i];
+  }
+  Eigen::MatrixXd lambda;
+  Eigen::VectorXd unused;
+  schurComplement(H, g, m, options_.eigen_threshold, lambda, unused);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(lambda, Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd values = eig.eigenvalues();
+  record.calib_rank = static_cast<int>((values.array() > options_.observability_threshold).count());
+  record.calib_min_eigenvalue = values.size() ? values.minCoeff() : 0.0;
+}
+
+void GraphManager::marginalizeOldest(WindowResult& result) {
+  const KeyframeInfo leaving = keyframes_.oldest();
+  result.marginalized.push_back(estimateOf(leaving));
+
+  // 1. The sensors say what they own there.
+  std::vector<std::string> leaving_blocks;
+  auto addLeaving = [&](const std::string& name) {
+    if (std::find(leaving_blocks.begin(), leaving_blocks.end(), name) == leaving_blocks.end()) {
+      leaving_blocks.push_back(name);
+    }
+  };
+  for (const std::string& name :
+       {state_names::navPose(leaving.id), state_names::navSpeedBias(leaving.id)}) {
+    if (states_.contains(name)) addLeaving(name);
+  }
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    SensorMarginalizationBatch batch(*this, s.name, leaving.id);
+    try {
+      callPlugin(sensorPath(s.name), "onMarginalize()", [&] { s.plugin->onMarginalize(batch); });
+    } catch (const std::exception& e) {
+      for (FactorId id : static_cast<SensorWindowBatch&>(batch.changes()).added()) {
+        removeActiveFactor(id, FactorExit::kRetired);
+      }
+      fail(s.name, s.modality, e.what());
+      continue;
+    }
+    for (const std::string& name : batch.toMarginalize()) {
+      const BlockInfo* info = states_.info(name);
+      if (info == nullptr || info->status == BlockStatus::kMarginalized) {
+        warn("'" + s.name + "' named unknown block '" + name + "' for marginalisation: ignored");
+        continue;
+      }
+      addLeaving(name);
+    }
+    for (const auto& [name, anchor] : batch.toReanchor()) {
+      if (std::find(batch.toMarginalize().begin(), batch.toMarginalize().end(), name) !=
+          batch.toMarginalize().end()) {
+        warn("'" + s.name + "' both re-anchored and marginalised '" + name +
+             "': re-anchoring refused, the block is marginalised");
+        continue;
+      }
+      if (!states_.contains(name) || anchor == leaving.id || !keyframes_.find(anchor)) {
+        warn("'" + s.name + "' re-anchored '" + name + "' at keyframe " + std::to_string(anchor) +
+             ", which is not a block or not a staying keyframe: ignored");
+        continue;
+      }
+      states_.setAnchor(name, anchor);
+    }
+  }
+  // Any other block still anchored at the leaving keyframe goes with it.
+  for (const BlockInfo* info : states_.blocks()) {
+    if (info->anchor == leaving.id && info->status != BlockStatus::kMarginalized) {
+      addLeaving(info->name);
+    }
+  }
+  keyframes_.popOldest();
+
+  // 2. The active factors touching the leaving blocks.
+  const std::set<std::string> leaving_set(leaving_blocks.begin(), leaving_blocks.end());
+  std::vector<FactorId> touching;
+  std::vector<const Factor*> touching_factors;
+  for (const auto& [id, entry] : factors_.active()) {
+    for (const std::string& b : entry.factor->blocks()) {
+      if (leaving_set.count(b)) {
+        touching.push_back(id);
+        touching_factors.push_back(entry.factor.get());
+        break;
+      }
+    }
+  }
+
+  // 3. The Schur complement into a new prior on the connected blocks.
+  std::shared_ptr<MarginalizationPrior> prior;
+  if (options_.marginalize && !touching.empty()) {
+    auto variable = [&](const std::string& name) {
+      const BlockInfo* info = states_.info(name);
+      return info != nullptr && in_problem_.count(name) && info->status == BlockStatus::kActive;
+    };
+    std::vector<std::string> order;
+    for (const std::string& b : leaving_blocks) {
+      if (variable(b)) order.push_back(b);
+    }
+    const std::size_t leaving_count = order.size();
+    for (const Factor* f : touching_factors) {
+      for (const std::string& b : f->blocks()) {
+        if (!leaving_set.count(b) && variable(b) &&
+            std::find(order.begin() + static_cast<std::ptrdiff_t>(leaving_count), order.end(),
+                      b) == order.end()) {
+          order.push_back(b);
+        }
+      }
+    }
+    if (order.size() > leaving_count) {
+      LinearSystem system;
+      const int failures = linearize(touching_factors, states_, order, system);
+      if (failures > 0) {
+        warn("marginalisation of keyframe " + std::to_string(leaving.id) + ": " +
+             std::to_string(failures) + " factor(s) could not be evaluated and were dropped");
+      }
+      int m = 0;
+      for (std::size_t i = 0; i < leaving_count; ++i) m += system.tangent_sizes[i];
+      Eigen::MatrixXd H_reduced;
+      Eigen::VectorXd g_reduced;
+      schurComplement(system.H, system.g, m, options_.eigen_threshold, H_reduced, g_reduced);
+      Eigen::MatrixXd A;
+      Eigen::VectorXd e0;
+      squareRootForm(H_reduced, g_reduced, options_.eigen_threshold, A, e0);
+      if (A.rows() > 0) {
+        std::vector<MarginalizationPrior::Block> blocks;
+        for (std::size_t i = leaving_count; i < order.size(); ++i) {
+          const BlockInfo* info = states_.info(order[i]);
+          const double* x = states_.find(order[i]);
+          blocks.push_back({order[i], info->kind, info->ambient_size, info->tangent_size,
+                            std::vector<double>(x, x + info->ambient_size)});
+        }
+        const KeyframeId anchor = keyframes_.empty() ? kNoKeyframe : keyframes_.oldest().id;
+        prior = std::make_shared<MarginalizationPrior>(anchor, std::move(blocks), std::move(A),
+                                                       std::move(e0));
+      }
+    }
+  }
+
+  // 4. Out with the old factors and blocks, in with the prior.
+  for (FactorId id : touching) removeActiveFactor(id, FactorExit::kMarginalized);
+  for (const std::string& b : leaving_blocks) removeBlock(b);
+  if (prior) addFactor(kKernelOwner, prior);
+  factors_.forgetCulledUpTo(leaving.id);
+}
+
+WindowResult GraphManager::solveWindow() {
+  const auto start = std::chrono::steady_clock::now();
+  WindowResult result;
+  WindowRecord& record = result.record;
+  record.index = window_index_;
+  if (keyframes_.empty()) return result;
+
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    SensorWindowBatch batch(*this, s.name);
+    try {
+      callPlugin(sensorPath(s.name), "emit()", [&] { s.plugin->emit(batch); });
+    } catch (const std::exception& e) {
+      for (FactorId id : batch.added()) removeActiveFactor(id, FactorExit::kRetired);
+      fail(s.name, s.modality, e.what());
+    }
+  }
+  reapplyStatus();
+  countFactors(record.factors_before);
+  runSolver(options_.lm_iterations_first);
+  cull(record);
+  countFactors(record.factors_after);
+  runSolver(options_.lm_iterations_second);
+
+  record.oldest = keyframes_.oldest().stamp;
+  record.newest_stamp = keyframes_.newest().stamp;
+  record.newest = estimateOf(keyframes_.newest());
+  record.topology = topologyOfNewest();
+  computeObservability(record);
+
+  while (static_cast<int>(keyframes_.size()) > options_.window) marginalizeOldest(result);
+
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    try {
+      std::vector<ReportValue> values =
+          callPlugin(sensorPath(s.name), "report()", [&] { return s.plugin->report(); });
+      for (ReportValue& v : values) record.calibration.push_back(std::move(v));
+    } catch (const std::exception& e) {
+      fail(s.name, s.modality, e.what());
+    }
+  }
+  record.failed = failed_modalities_;
+  record.backend_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++window_index_;
+  created_at_last_solve_ = keyframes_.created();
+  failed_.clear();
+  failed_modalities_.clear();
+  return result;
+}
+
+// --- world frame ---
+
+bool GraphManager::transformWorld(const Pose& T_new_old) {
+  const Eigen::Quaterniond q = T_new_old.q.normalized();
+  if (!T_new_old.p.allFinite() || !q.coeffs().allFinite()) return false;
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  if ((R.col(2) - Eigen::Vector3d::UnitZ()).norm() > 1e-9) {
+    warn("transformWorld: refused a rotation that is not about the vertical axis");
+    return false;
+  }
+  const Pose T(T_new_old.p, q);
+  for (const KeyframeInfo& k : keyframes_.all()) {
+    if (double* pose = states_.find(state_names::navPose(k.id))) {
+      const Pose T_old = Pose::fromArray(pose);
+      Pose(R * T_old.p + T.p, (q * T_old.q).normalized()).toArray(pose);
+    }
+    if (double* sb = states_.find(state_names::navSpeedBias(k.id))) {
+      Eigen::Map<Eigen::Vector3d> v(sb);
+      v = R * Eigen::Vector3d(v);
+    }
+  }
+  for (FactorId id : priorIds()) {
+    const auto old = std::dynamic_pointer_cast<const MarginalizationPrior>(factors_.find(id)->factor);
+    std::shared_ptr<MarginalizationPrior> replaced = old->transformed(T);
+    removeActiveFactor(id, FactorExit::kRetired);
+    addFactor(kKernelOwner, replaced);
+  }
+  world_transforms_.push_back(T);
+  return true;
+}
+
+std::vector<Pose> GraphManager::takeWorldTransforms() {
+  std::vector<Pose> out;
+  out.swap(world_transforms_);
+  return out;
+}
+
+}  // namespace vilog::kernel

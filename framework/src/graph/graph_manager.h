@@ -1,0 +1,177 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "graph/factor_set.h"
+#include "graph/graph_options.h"
+#include "graph/keyframe_set.h"
+#include "graph/marginalization_prior.h"
+#include "output/window_record.h"
+#include "vilog/elastic_policy.h"
+#include "vilog/graph_access.h"
+#include "vilog/logger.h"
+#include "vilog/sensor_plugin.h"
+#include "vilog/service.h"
+
+namespace ceres {
+class Problem;
+}  // namespace ceres
+
+namespace vilog::kernel {
+
+class StateRegistryImpl;
+
+/// What one solved window gives: its record and the keyframes that left the window
+/// (oldest first) with their smoothed pose at the moment they left.
+struct WindowResult {
+  WindowRecord record;
+  std::vector<KeyframeEstimate> marginalized;
+};
+
+/// The graph manager (DESIGN.md, "Graph manager"; docs/estimator_protocol.md): owns the sliding
+/// window of keyframes, the window's ceres::Problem (windowProblemOptions(): shared manifolds,
+/// fast removal), the factors (FactorSet) and the marginalisation prior, and runs Algorithm 1.
+///
+/// Keyframes: made on schedule (scheduleKeyframe(), GraphOptions::keyframe, through the
+/// ImuPropagation service found in the ServiceRegistry) or on request (requestNavState()); the
+/// kernel creates `nav/<kf>/pose` and `nav/<kf>/speed_bias` (owner "kernel", anchored at kf)
+/// from ImuPropagation::navStateAt and calls every sensor's onKeyframe(). Without the service,
+/// no keyframe is made (kNoKeyframe).
+///
+/// solveWindow(): emit() of every sensor (one SensorWindowBatch each); N1 LM iterations; D of
+/// every active factor to the policy; its removals applied (sticky; I and P refused and
+/// logged) and its degraded pairs recorded; N2 iterations; then, while the window holds more
+/// than GraphOptions::window keyframes, marginalisation of the oldest: onMarginalize() to every
+/// sensor, then the Schur complement over every active factor touching the leaving blocks
+/// (nav blocks of the keyframe + the blocks the sensors named + any other block still anchored
+/// there) into a new MarginalizationPrior on the blocks they connect to, linearised once at the
+/// current estimate (the previous prior joins when it touches the leaving blocks). While the
+/// sensors' onMarginalize() runs, keyframes() still lists the leaving keyframe (first), so that
+/// a sensor can pick the keyframe it re-anchors at (keyframes()[1]). A block named both for
+/// marginalisation and re-anchoring is marginalised (the re-anchoring is refused, logged).
+///
+/// Per window (WindowRecord): the topology of the newest keyframe (modalities with an active
+/// factor whose keyframe() is the newest or that touches its nav blocks; failed modalities
+/// and the prior excluded), factors per modality before/after culling (every active factor
+/// of the window), the policy's degraded pairs, the failed modalities, the wall time of the
+/// whole of solveWindow(), the newest keyframe's pose, the sensors' report(), and the rank and
+/// smallest eigenvalue of Λ_θ (eq. 18: the Schur complement of the linearised window onto
+/// its active `calib/...` blocks; features eliminated one by one first) or rank -1.
+///
+/// A sensor whose call throws is marked failed for the window (logged, in WindowRecord.failed,
+/// absent from its topology; the factors it added in that emit() are rolled back); the others
+/// go on. Blocks are registered on the Problem when a factor first uses them; their registry
+/// status (constant or not) is re-applied before each solve.
+///
+/// Lifetime: the registry, the services, the sensors and the policy must outlive the manager.
+/// Not thread-safe.
+class GraphManager final : public vilog::GraphAccess {
+ public:
+  GraphManager(StateRegistryImpl& states, const ServiceRegistry& services, GraphOptions options,
+               std::shared_ptr<ElasticPolicy> policy, const Logger* log = nullptr);
+  ~GraphManager() override;
+  GraphManager(const GraphManager&) = delete;
+  GraphManager& operator=(const GraphManager&) = delete;
+
+  /// Adds a sensor (already initialised) the window talks to, in the order of calls.
+  void addSensor(const std::string& name, std::shared_ptr<SensorPlugin> plugin);
+
+  // --- vilog::GraphAccess ---
+  KeyframeId requestNavState(Timestamp t, Timestamp tolerance) override;
+  std::vector<KeyframeInfo> keyframes() const override { return keyframes_.all(); }
+  std::optional<KeyframeInfo> keyframe(KeyframeId id) const override {
+    return keyframes_.find(id);
+  }
+  bool isActive(FactorId id) const override { return factors_.isActive(id); }
+  /// Refuses (false) a rotation that is not about z (by more than 1e-9 rad), or a non-finite T.
+  bool transformWorld(const Pose& T_new_old) override;
+
+  /// The world-frame changes accepted since the last call (oldest first), for the outputs:
+  /// poses written before a change are re-expressed so that the whole trajectory is in one frame.
+  std::vector<Pose> takeWorldTransforms();
+
+  // --- the run loop ---
+  /// Makes a keyframe at `stream_time` when the schedule says so (protocol item 3). Returns
+  /// the new keyframe, or kNoKeyframe.
+  KeyframeId scheduleKeyframe(Timestamp stream_time);
+  /// Whether a window should be solved now: keyframes were made since the last solve and the
+  /// newest is at or before `stream_time` and every sensor's readyUntil() (sensors failed in
+  /// this window excepted).
+  bool readyToSolve(Timestamp stream_time);
+  /// Whether keyframes were made since the last solve.
+  bool hasPendingKeyframes() const;
+  /// Solves one window (see the class comment) and returns its record.
+  WindowResult solveWindow();
+  /// Marks a sensor failed for the coming window (its consume() threw, say), with the reason.
+  void markFailed(const std::string& sensor, const std::string& reason);
+
+  /// The current estimate of every keyframe of the window, oldest first.
+  std::vector<KeyframeEstimate> windowEstimates() const;
+
+  // --- kernel and tests ---
+  /// Adds a factor on behalf of `owner` (WindowBatch::add). Throws std::invalid_argument for a
+  /// null factor, an unknown or marginalised block. A factor object that was culled comes back
+  /// inactive (sticky culling; logged).
+  FactorId addFactor(const std::string& owner, std::shared_ptr<const Factor> factor);
+  /// Retires a factor `owner` added (WindowBatch::retire); anything else is logged and ignored.
+  void retireFactor(const std::string& owner, FactorId id);
+  const FactorSet& factors() const { return factors_; }
+  /// The newest marginalisation prior, or nullptr. (There is one prior unless a marginalised
+  /// keyframe was not connected to the previous prior: then each stays, none is lost.)
+  std::shared_ptr<const MarginalizationPrior> prior() const;
+  /// The ids of the active marginalisation priors, oldest first.
+  std::vector<FactorId> priorIds() const;
+  ceres::Problem& problem();
+  const GraphOptions& options() const { return options_; }
+  /// Keyframes made so far (the window's and those that left it).
+  KeyframeId keyframesCreated() const { return keyframes_.created(); }
+  /// Windows solved so far.
+  std::int64_t windowsSolved() const { return window_index_; }
+
+ private:
+  struct Sensor {
+    std::string name;
+    std::shared_ptr<SensorPlugin> plugin;
+    Modality modality = 0;
+  };
+
+  KeyframeId createKeyframe(Timestamp t);
+  void notifyKeyframe(const KeyframeInfo& info);
+  void removeActiveFactor(FactorId id, FactorExit why);
+  void registerBlock(const std::string& name);
+  void removeBlock(const std::string& name);
+  void reapplyStatus();
+  void runSolver(int iterations);
+  void cull(WindowRecord& record);
+  void marginalizeOldest(WindowResult& result);
+  void computeObservability(WindowRecord& record);
+  void countFactors(std::map<Modality, int>& counts) const;
+  std::string topologyOfNewest() const;
+  void fail(const std::string& sensor, Modality modality, const std::string& reason);
+  void warn(const std::string& message) const;
+  KeyframeEstimate estimateOf(const KeyframeInfo& info) const;
+
+  StateRegistryImpl& states_;
+  const ServiceRegistry& services_;
+  GraphOptions options_;
+  std::shared_ptr<ElasticPolicy> policy_;
+  const Logger* log_;
+  std::vector<Sensor> sensors_;
+  std::unique_ptr<ceres::Problem> problem_;
+  KeyframeSet keyframes_;
+  FactorSet factors_;
+  std::set<std::string> in_problem_;
+  std::int64_t window_index_ = 0;
+  KeyframeId newest_solved_ = kNoKeyframe;
+  std::size_t keyframes_at_last_solve_ = 0;
+  KeyframeId created_at_last_solve_ = 0;
+  Timestamp last_motion_check_ = 0;
+  std::set<std::string> failed_;
+  std::vector<Modality> failed_modalities_;
+  std::vector<Pose> world_transforms_;
+};
+
+}  // namespace vilog::kernel

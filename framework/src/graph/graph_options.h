@@ -1,0 +1,49 @@
+#pragma once
+#include <yaml-cpp/yaml.h>
+
+#include "vilog/time.h"
+
+namespace vilog::kernel {
+
+/// When the graph manager makes a keyframe on its own (estimator protocol, item 3): once
+/// `max_interval` passed since the newest keyframe, or — never closer than `min_interval` —
+/// once the IMU propagation shows `min_translation_m` of translation or `min_rotation_rad` of
+/// rotation since the newest keyframe's current estimate. The motion is looked at no more often
+/// than every `motion_check_interval` of stream time (not a config key: the propagation is not
+/// free, and asking it at every IMU sample would cost more than the solve).
+struct KeyframeOptions {
+  Timestamp min_interval = 50'000'000;
+  Timestamp max_interval = 500'000'000;
+  double min_translation_m = 0.5;
+  double min_rotation_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  Timestamp motion_check_interval = 20'000'000;
+};
+
+/// The graph manager's options (config `estimator:`), with the solver's tolerances beside them
+/// (not in the config: tests tighten them).
+///   window            keyframes kept in the sliding window (the oldest beyond it leaves).
+///   lm_iterations     N1, N2 of Algorithm 1 (0 skips that stage).
+///   marginalize       true: the leaving keyframe goes into the prior; false: it is dropped.
+///   threads           solver threads.
+///   function/gradient/parameter_tolerance   ceres::Solver::Options' stopping tolerances.
+///   eigen_threshold   eigenvalues of the Schur complement below it are dropped (as VINS-Mono).
+///   observability_threshold  an eigenvalue of Λ_θ above it counts toward its rank (eq. 18).
+struct GraphOptions {
+  int window = 20;
+  int lm_iterations_first = 4;
+  int lm_iterations_second = 6;
+  bool marginalize = true;
+  int threads = 1;
+  KeyframeOptions keyframe;
+  double function_tolerance = 1e-6;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+  double eigen_threshold = 1e-8;
+  double observability_threshold = 1e-6;
+};
+
+/// Reads the validated `estimator:` node (validateRunConfig filled the defaults); absent keys
+/// keep the defaults above.
+GraphOptions graphOptionsFromConfig(const YAML::Node& estimator);
+
+}  // namespace vilog::kernel
