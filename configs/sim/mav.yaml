@@ -19,7 +19,9 @@ source:
     gnss0: { lever_arm: [0.0, -0.07, -0.365] }
   lidar: { beams: 16, columns: 1024 }
   gnss: { rate_hz: 1.0, phase_s: 0.37 }
-estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
+# N1 = N2 = 10: with DESIGN's [4, 6] the window is not yet on the GNSS fixes when the policy
+# judges them after a drift, and chi2 culls them (measured: docs/benchmarks.md).
+estimator: { window: 20, lm_iterations: [10, 10], marginalize: true }
 policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
 sensors:
   imu0: { plugin: imu, topic: /imu, rate_hz: 200 }            # rate_hz also read by the sim
@@ -43,5 +45,5 @@ sensors:
                       [-0.00801077, 0.00135687, -0.99996699, -0.063],
                       [0.0, 0.0, 0.0, 1.0]] }
     dt: { init_s: 0.0, estimate: true }
-  gnss0: { plugin: gnss, topic: /fix, rate_hz: 1, lever_arm: [0.0, -0.07, -0.365], origin: first_fix }
+  gnss0: { plugin: gnss, topic: /fix, rate_hz: 1, lever_arm: [0.0, -0.07, -0.365], origin: { lat_deg: 1.3430, lon_deg: 103.6800, h_m: 15.0 } }   # = source.origin
 output: { dir: out/sim_mav }

@@ -30,7 +30,9 @@ source:
   camera: { pixel_noise_px: 0.7, darkness: [[820.0, 835.0]] }
   lidar: { beams: 16, columns: 1024 }
   gnss: { rate_hz: 1.0, phase_s: 0.37, outlier_rate: 0.01, outages: [[450.0, 480.0]] }
-estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
+# N1 = N2 = 10: with DESIGN's [4, 6] the window is not yet on the GNSS fixes when the policy
+# judges them after a drift, and chi2 culls them (measured: docs/benchmarks.md).
+estimator: { window: 20, lm_iterations: [10, 10], marginalize: true }
 policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
 sensors:
   imu0:
@@ -64,5 +66,7 @@ sensors:
     topic: /fix
     rate_hz: 1            # also read by the sim source
     lever_arm: [0.0, -0.07, -0.365]
-    origin: first_fix
+    # The ENU origin of the estimate: the simulator's, so that the unaligned ATE means something
+    # (a real robot would say `first_fix` or its site's surveyed point).
+    origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }
 output: { dir: out/sim_urban }

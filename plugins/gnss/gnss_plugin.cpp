@@ -139,8 +139,9 @@ ParamSchema GnssPlugin::parameters() const {
           .withDefault("5")
           .range(3, 100000),
       ParamSpec::real("heading_max_rms_m",
-                      "alignment fit RMS above which the worst fix is dropped and the fit redone")
-          .withDefault("1.0")
+                      "alignment fit RMS above which the worst fix is dropped and the fit redone "
+                      "(dead reckoning over the first 20 m drifts by metres)")
+          .withDefault("3.0")
           .greaterThan(0.0)
           .range(0.0, 1000.0)
           .unit("m"),

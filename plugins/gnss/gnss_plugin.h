@@ -59,7 +59,7 @@ class GnssPlugin final : public SensorPlugin {
     bool align_heading = true;
     double heading_min_track_m = 20.0;
     int heading_min_fixes = 5;
-    double heading_max_rms_m = 1.0;
+    double heading_max_rms_m = 3.0;  // dead reckoning over the first 20 m drifts by metres
     double min_sigma_m = 0.01;
   };
 

@@ -48,15 +48,18 @@ class ImuFactor final : public Factor {
 ///   r_p = p − p̄, r_θ = Log(R R̄ᵀ) (world-frame rotation error: x, y ≈ the tilt, z the yaw),
 ///   r_v = v − v̄, r_ba = b_a − b̄_a, r_bg = b_g − b̄_g,
 /// each divided by its standard deviation (a loose one on the tilt, which gravity makes
-/// observable; tight ones on position and yaw, which nothing else observes before GNSS).
+/// observable; loose ones on position and yaw: nothing observes them before GNSS, so the prior
+/// only fixes the gauge, and a tight one would make the marginalisation prior overconfident in
+/// the dead-reckoned frame, so that the first GNSS fixes after the heading alignment looked
+/// inconsistent and were all culled).
 /// Blocks nav/k/pose, nav/k/speed_bias.
 class ImuPriorFactor final : public Factor {
  public:
   /// Standard deviations of the prior, each > 0.
   struct Sigmas {
-    double position_m = 0.01;
+    double position_m = 100.0;
     double roll_pitch_rad = 0.0872664625997165;  // 5°
-    double yaw_rad = 0.0174532925199433;         // 1°
+    double yaw_rad = 3.14159265358979;           // 180°
     double velocity_mps = 0.1;
     double bias_accel = 0.05;
     double bias_gyro = 0.002;

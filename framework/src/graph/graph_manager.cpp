@@ -606,7 +606,10 @@ WindowResult GraphManager::solveWindow() {
   }
   reapplyStatus();
   countFactors(record.factors_before);
-  runSolver(options_.lm_iterations_first);
+  // The first window after a world-frame change converges before the policy judges it.
+  runSolver(world_transforms_.empty()
+                ? options_.lm_iterations_first
+                : std::max(options_.lm_iterations_first, options_.lm_iterations_after_world_change));
   cull(record);
   countFactors(record.factors_after);
   runSolver(options_.lm_iterations_second);

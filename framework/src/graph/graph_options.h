@@ -26,12 +26,17 @@ struct KeyframeOptions {
 ///   marginalize       true: the leaving keyframe goes into the prior; false: it is dropped.
 ///   threads           solver threads.
 ///   function/gradient/parameter_tolerance   ceres::Solver::Options' stopping tolerances.
+///   lm_iterations_after_world_change  N1 of the first window after transformWorld: the
+///                     estimate has just been moved by metres, and N1 = 4 steps from there leave
+///                     the newly consistent factors (GNSS) looking inconsistent to the policy,
+///                     which would cull them all (sticky) and lock the estimator out.
 ///   eigen_threshold   eigenvalues of the Schur complement below it are dropped (as VINS-Mono).
 ///   observability_threshold  an eigenvalue of Λ_θ above it counts toward its rank (eq. 18).
 struct GraphOptions {
   int window = 20;
   int lm_iterations_first = 4;
   int lm_iterations_second = 6;
+  int lm_iterations_after_world_change = 50;
   bool marginalize = true;
   int threads = 1;
   KeyframeOptions keyframe;

@@ -1,0 +1,12 @@
+# End-to-end runs of the `vilog` program on simulated data (shortened scenarios; the full
+# 1200 s runs carry the label `long`, which the default suite and CI leave out).
+vilog_add_test(test_end_to_end SOURCES end_to_end_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_end_to_end vilog_plugin_sim vilog_plugin_folder vilog_plugin_imu
+                 vilog_plugin_gnss vilog_plugin_chi2 vilog_plugin_keep_all)
+
+# The issue's accuracy goals on the full scenario: not part of the default suite.
+add_test(NAME long.urban_ig_1200s
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_goal.sh $<TARGET_FILE:vilog>
+          ${PROJECT_SOURCE_DIR}/configs/sim/urban_ig.yaml ${CMAKE_CURRENT_BINARY_DIR}/urban_ig_1200
+          0.10 0.3)
+set_tests_properties(long.urban_ig_1200s PROPERTIES LABELS long TIMEOUT 3600)

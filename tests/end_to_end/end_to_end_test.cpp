@@ -1,0 +1,134 @@
+// `vilog run` end to end through the plugin host: simulated urban IG data, live and replayed
+// from a data-set folder, with and without ground truth.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int runVilog(const std::string& args, std::string* output = nullptr) {
+  const std::string command = std::string(VILOG_EXECUTABLE) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  std::array<char, 4096> buffer{};
+  std::string text;
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  if (output != nullptr) *output = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// One shared scratch folder: the runs take a few seconds, so they are made once.
+class UrbanIgEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("vilog_e2e_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    config_ = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml";
+    // 150 s: the 30 s static start, the heading alignment after ~20 m, then GNSS-aided driving.
+    sets_ = " --set source.duration_s=150";
+    std::string out;
+    live_status_ = runVilog("run " + config_ + sets_ + " --out " + (root_ / "live").string(), &out);
+    live_output_ = out;
+    sim_status_ = runVilog("sim " + config_ + sets_ + " --out " + (root_ / "data").string(), &out);
+    sim_output_ = out;
+    // The same data without ground truth: drop the file and its entry in the index.
+    fs::copy(root_ / "data", root_ / "data_no_gt", fs::copy_options::recursive);
+    fs::remove(root_ / "data_no_gt" / "groundtruth.tum");
+    YAML::Node index = YAML::LoadFile((root_ / "data_no_gt" / "dataset.yaml").string());
+    index.remove("ground_truth");
+    std::ofstream(root_ / "data_no_gt" / "dataset.yaml") << "# vilog data set\n" << index << "\n";
+    // The same suite with the simulator replaced by the folder source: one file removes the
+    // suite's `source` (null), the next puts the folder in its place.
+    std::ofstream(root_ / "no_source.yaml") << "include: " << config_ << "\nsource: null\n";
+    for (const char* name : {"data", "data_no_gt"}) {
+      const fs::path cfg = root_ / (std::string(name) + ".yaml");
+      std::ofstream(cfg) << "include: no_source.yaml\nsource: {plugin: folder, path: " << name
+                         << "}\n";
+    }
+    replay_status_ = runVilog("run " + (root_ / "data.yaml").string() + " --out " +
+                              (root_ / "replay").string(), &out);
+    replay_output_ = out;
+    no_gt_status_ = runVilog("run " + (root_ / "data_no_gt.yaml").string() + " --out " +
+                             (root_ / "no_gt").string(), &out);
+    no_gt_output_ = out;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static fs::path root_;
+  static std::string config_, sets_, live_output_, sim_output_, replay_output_, no_gt_output_;
+  static int live_status_, sim_status_, replay_status_, no_gt_status_;
+};
+
+fs::path UrbanIgEndToEnd::root_;
+std::string UrbanIgEndToEnd::config_, UrbanIgEndToEnd::sets_, UrbanIgEndToEnd::live_output_,
+    UrbanIgEndToEnd::sim_output_, UrbanIgEndToEnd::replay_output_, UrbanIgEndToEnd::no_gt_output_;
+int UrbanIgEndToEnd::live_status_ = -1, UrbanIgEndToEnd::sim_status_ = -1,
+    UrbanIgEndToEnd::replay_status_ = -1, UrbanIgEndToEnd::no_gt_status_ = -1;
+
+TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
+  ASSERT_EQ(live_status_, 0) << live_output_;
+  for (const char* file : {"trajectory.tum", "trajectory_realtime.tum", "calibration.csv",
+                           "topology.csv", "timing.csv", "config.yaml", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(root_ / "live" / file)) << file;
+  }
+  const std::string trajectory = readFile(root_ / "live" / "trajectory.tum");
+  EXPECT_EQ(trajectory.find("nan"), std::string::npos);
+  EXPECT_EQ(trajectory.find("e+"), std::string::npos) << "stamps in exponent notation";
+}
+
+// A regression bound on what this estimator reaches today on 150 s (measured 0.4–0.9 m; the
+// issue's goal of 0.10 m over 1200 s is the `long` test): GNSS must be aligned and in use.
+TEST_F(UrbanIgEndToEnd, GnssAidedAccuracyIsBounded) {
+  ASSERT_EQ(live_status_, 0) << live_output_;
+  const YAML::Node summary = YAML::LoadFile((root_ / "live" / "summary.json").string());
+  ASSERT_TRUE(summary["ate_m"].IsScalar()) << readFile(root_ / "live" / "summary.json");
+  const double ate = summary["ate_m"].as<double>();
+  const double ate_noalign = summary["ate_m_noalign"].as<double>();
+  EXPECT_LT(ate, 2.0);
+  // The estimate is in the ENU frame of the origin: unaligned it is nearly as good (without
+  // GNSS, dead reckoning over 150 s is off by hundreds of metres).
+  EXPECT_LT(ate_noalign, 3.0);
+  EXPECT_TRUE(summary["topology_counts"]["IG"].IsDefined()) << "GNSS never active";
+}
+
+TEST_F(UrbanIgEndToEnd, FolderReplayGivesTheSameOutputBytes) {
+  ASSERT_EQ(sim_status_, 0) << sim_output_;
+  ASSERT_EQ(replay_status_, 0) << replay_output_;
+  for (const char* file : {"trajectory.tum", "trajectory_realtime.tum", "calibration.csv",
+                           "topology.csv"}) {
+    EXPECT_EQ(readFile(root_ / "live" / file), readFile(root_ / "replay" / file)) << file;
+  }
+}
+
+TEST_F(UrbanIgEndToEnd, GroundTruthDoesNotLeakIntoTheEstimate) {
+  ASSERT_EQ(no_gt_status_, 0) << no_gt_output_;
+  for (const char* file : {"trajectory.tum", "trajectory_realtime.tum", "calibration.csv",
+                           "topology.csv"}) {
+    EXPECT_EQ(readFile(root_ / "replay" / file), readFile(root_ / "no_gt" / file)) << file;
+  }
+  const YAML::Node summary = YAML::LoadFile((root_ / "no_gt" / "summary.json").string());
+  EXPECT_FALSE(summary["ate_m"].IsDefined()) << "metrics without ground truth";
+}
+
+}  // namespace
