@@ -76,6 +76,10 @@ TEST(GnssSimData, AlignsAndWhitensTheSimulatorsFixes) {
   GnssPlugin plugin;
   YAML::Node params;
   params["origin"] = origin;
+  // The keyframes here come from the ground truth (no dead-reckoning drift), so the tight gate
+  // that rejects the 17 m multipath fix at alignment time applies; the plugin's default (3 m)
+  // is sized for the drift of a real IMU-only start, where it lets such a fix through.
+  params["heading_max_rms_m"] = 1.0;
   params = validateParameters(params, plugin.parameters(), "sensors.gnss0");
   plugin.configure(params, PluginContext{"gnss0", "sensors.gnss0", "", &log});
   plugin.initialize(SensorContext{"gnss0", &registry, &graph, nullptr, &log});
