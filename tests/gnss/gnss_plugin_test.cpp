@@ -112,7 +112,7 @@ TEST(GnssPluginParameters, DefaultsAndOrigin) {
   EXPECT_TRUE(plugin.options().lever_arm.isApprox(kLever));
   EXPECT_DOUBLE_EQ(plugin.options().keyframe_tolerance_s, 0.005);
   EXPECT_DOUBLE_EQ(plugin.options().heading_min_track_m, 20.0);
-  EXPECT_DOUBLE_EQ(plugin.options().heading_max_rms_m, 1.0);
+  EXPECT_DOUBLE_EQ(plugin.options().heading_max_rms_m, 3.0);
   EXPECT_DOUBLE_EQ(plugin.options().min_sigma_m, 0.01);
   EXPECT_EQ(plugin.options().heading_min_fixes, 5);
   EXPECT_FALSE(plugin.options().estimate_lever_arm);
