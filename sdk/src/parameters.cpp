@@ -258,22 +258,6 @@ bool isStringTagged(const YAML::Node& node) {
 
 bool isNullNode(const YAML::Node& node) { return !node.IsDefined() || node.IsNull(); }
 
-// Shortest decimal text that reads back as `value` ("0.5", "1e-06"); integers in full ("1000").
-std::string formatNumber(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  if (value == std::floor(value) && std::fabs(value) < 1e15) {
-    std::snprintf(buffer, sizeof(buffer), "%.0f", value);  // 1000, not 1e+03
-    return buffer;
-  }
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  return buffer;
-}
-
 std::string truncated(const std::string& text) {
   constexpr std::size_t kMax = 60;
   return text.size() <= kMax ? text : text.substr(0, kMax) + "...";
@@ -299,17 +283,6 @@ std::string describeValue(const YAML::Node& node) {
   return "'" + truncated(text) + "'";
 }
 
-std::string boundsText(const ParamSpec& spec) {
-  const bool has_lo = std::isfinite(spec.lo());
-  const bool has_hi = std::isfinite(spec.hi());
-  if (has_lo && has_hi) {
-    return std::string(spec.loExclusive() ? "(" : "[") + formatNumber(spec.lo()) + ", " +
-           formatNumber(spec.hi()) + "]";
-  }
-  if (has_lo) return std::string(spec.loExclusive() ? "> " : ">= ") + formatNumber(spec.lo());
-  if (has_hi) return "<= " + formatNumber(spec.hi());
-  return "";
-}
 
 std::string choicesText(const std::vector<std::string>& choices) {
   std::string text;
@@ -323,7 +296,7 @@ std::string choicesText(const std::vector<std::string>& choices) {
 // "a number in [0.5, 1]", "an integer > 0", "one of 'a', 'b'", ... (what follows "expected").
 std::string expectedText(const ParamSpec& spec) {
   std::string text;
-  const std::string bounds = boundsText(spec);
+  const std::string bounds = describeBounds(spec);
   const auto with_bounds = [&bounds](const std::string& base) {
     if (bounds.empty()) return base;
     const bool in_interval = bounds[0] == '[' || bounds[0] == '(';
@@ -358,7 +331,7 @@ std::string expectedText(const ParamSpec& spec) {
 
 // What one entry of a kVector is expected to be.
 std::string expectedEntryText(const ParamSpec& spec) {
-  const std::string bounds = boundsText(spec);
+  const std::string bounds = describeBounds(spec);
   if (bounds.empty()) return "a number";
   const bool in_interval = bounds[0] == '[' || bounds[0] == '(';
   return std::string("a number") + (in_interval ? " in " : " ") + bounds;
@@ -677,7 +650,7 @@ void addRows(const ParamSpec& spec, const std::string& shown_name, int depth,
     }
     row.range += "}";
   } else {
-    row.range = boundsText(spec);
+    row.range = describeBounds(spec);
   }
   row.unit = spec.unitName();
   row.doc = oneLine(spec.doc());
@@ -729,6 +702,36 @@ std::string formatParameters(const ParamSchema& schema) {
     out += line + "\n";
   }
   return out;
+}
+
+
+std::string formatParamNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  if (value == std::floor(value) && std::fabs(value) < 1e15) {
+    std::snprintf(buffer, sizeof(buffer), "%.0f", value);  // 1000, not 1e+03
+    return buffer;
+  }
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  return buffer;
+}
+
+std::string describeBounds(const ParamSpec& spec) {
+  const bool has_lo = std::isfinite(spec.lo());
+  const bool has_hi = std::isfinite(spec.hi());
+  if (has_lo && has_hi) {
+    return std::string(spec.loExclusive() ? "(" : "[") + formatParamNumber(spec.lo()) + ", " +
+           formatParamNumber(spec.hi()) + "]";
+  }
+  if (has_lo) {
+    return std::string(spec.loExclusive() ? "> " : ">= ") + formatParamNumber(spec.lo());
+  }
+  if (has_hi) return "<= " + formatParamNumber(spec.hi());
+  return "";
 }
 
 }  // namespace vilog

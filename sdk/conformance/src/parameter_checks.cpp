@@ -94,30 +94,11 @@ void setAt(YAML::Node& root, const Segments& at, const std::optional<YAML::Node>
   }
 }
 
-// Shortest decimal text that reads back as `value`; integers in full ("90", not "9e+01").
-std::string formatNumber(double value) {
-  char buffer[64];
-  if (value == std::floor(value) && std::fabs(value) < 1e15) {
-    std::snprintf(buffer, sizeof(buffer), "%.0f", value);
-    return buffer;
-  }
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  return buffer;
-}
+std::string formatNumber(double value) { return formatParamNumber(value); }
 
 std::string boundsText(const ParamSpec& spec) {
-  const bool has_lo = std::isfinite(spec.lo());
-  const bool has_hi = std::isfinite(spec.hi());
-  if (has_lo && has_hi) {
-    return std::string(spec.loExclusive() ? "(" : "[") + formatNumber(spec.lo()) + ", " +
-           formatNumber(spec.hi()) + "]";
-  }
-  if (has_lo) return std::string(spec.loExclusive() ? "> " : ">= ") + formatNumber(spec.lo());
-  if (has_hi) return "<= " + formatNumber(spec.hi());
-  return "any";
+  const std::string bounds = describeBounds(spec);
+  return bounds.empty() ? "any" : bounds;
 }
 
 // A value inside the declared range (for filling a vector whose first entry is then broken).

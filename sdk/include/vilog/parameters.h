@@ -107,6 +107,13 @@ using ParamSchema = std::vector<ParamSpec>;
 VILOG_API YAML::Node validateParameters(const YAML::Node& node, const ParamSchema& schema,
                                         const std::string& path);
 
+/// The shortest decimal text that reads back as `value` ("0.5", "1e-06"), integers in full
+/// ("1000", not "1e+03"); "nan", "inf", "-inf". Messages and `--params` use it.
+VILOG_API std::string formatParamNumber(double value);
+
+/// A spec's numeric bounds as text ("[0, 1]", "(0, 10]", "> 0", "<= 5"); empty when unbounded.
+VILOG_API std::string describeBounds(const ParamSpec& spec);
+
 /// A human-readable table of a schema (name, type, default, range, unit, doc), nested keys
 /// indented, as `vilog plugins --params NAME` prints it.
 VILOG_API std::string formatParameters(const ParamSchema& schema);
