@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "policy_test_util.h"
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -39,38 +40,14 @@ FactorResidual factor(FactorId id, Modality m, KeyframeId kf, int dim, double d2
   return f;
 }
 
-PluginContext context() {
-  PluginContext c;
-  c.instance = "policy";
-  c.config_path = "policy";
-  return c;
-}
+using testing::context;
+using testing::Ids;
+using testing::pairs;
 
-ChiSquarePolicy configured(const std::string& yaml) {
-  ChiSquarePolicy policy;
-  policy.configure(YAML::Load(yaml), context());
-  return policy;
-}
-
-// The key path of the ConfigError that configure() throws for `yaml`, or "" when none.
+ChiSquarePolicy configured(const std::string& yaml) { return testing::configuredPolicy<ChiSquarePolicy>(yaml); }
 std::string configErrorPath(const std::string& yaml) {
-  ChiSquarePolicy policy;
-  try {
-    policy.configure(YAML::Load(yaml), context());
-  } catch (const ConfigError& e) {
-    EXPECT_FALSE(e.expected().empty());
-    return e.keyPath();
-  }
-  return "";
+  return testing::configErrorPathOf<ChiSquarePolicy>(yaml);
 }
-
-std::vector<DegradedPair> pairs(std::initializer_list<std::pair<Modality, KeyframeId>> list) {
-  std::vector<DegradedPair> out;
-  for (const auto& [m, kf] : list) out.push_back({m, kf});
-  return out;
-}
-
-using Ids = std::vector<FactorId>;
 
 TEST(ChiSquarePolicy, QuantilesMatchPublishedTable) {
   ChiSquarePolicy policy = configured("{confidence: 0.99}");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "policy_test_util.h"
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -39,37 +40,14 @@ PolicyWindow window(std::int64_t index, Timestamp oldest) {
   return w;
 }
 
-PluginContext context() {
-  PluginContext c;
-  c.instance = "policy";
-  c.config_path = "policy";
-  return c;
-}
+using testing::context;
+using testing::Ids;
+using testing::pairs;
 
-SchedulePolicy configured(const std::string& yaml) {
-  SchedulePolicy policy;
-  policy.configure(YAML::Load(yaml), context());
-  return policy;
-}
-
+SchedulePolicy configured(const std::string& yaml) { return testing::configuredPolicy<SchedulePolicy>(yaml); }
 std::string configErrorPath(const std::string& yaml) {
-  SchedulePolicy policy;
-  try {
-    policy.configure(YAML::Load(yaml), context());
-  } catch (const ConfigError& e) {
-    EXPECT_FALSE(e.expected().empty());
-    return e.keyPath();
-  }
-  return "";
+  return testing::configErrorPathOf<SchedulePolicy>(yaml);
 }
-
-std::vector<DegradedPair> pairs(std::initializer_list<std::pair<Modality, KeyframeId>> list) {
-  std::vector<DegradedPair> out;
-  for (const auto& [m, kf] : list) out.push_back({m, kf});
-  return out;
-}
-
-using Ids = std::vector<FactorId>;
 
 // G factors around the boundaries of [10 s, 20 s) after kT0, V and I factors inside it.
 std::vector<FactorResidual> boundaryFactors() {
