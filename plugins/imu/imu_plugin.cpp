@@ -7,6 +7,7 @@
 
 #include "vilog/errors.h"
 #include "vilog/state_names.h"
+#include "zero_velocity_factor.h"
 
 namespace vilog::imu {
 namespace {
@@ -39,6 +40,17 @@ Eigen::VectorXd vec(const YAML::Node& node, const std::string& key, int size,
   }
   for (int i = 0; i < size; ++i) out[i] = v[i].as<double>();
   return out;
+}
+
+bool boolean(const YAML::Node& node, const std::string& key, bool fallback,
+             const std::string& path) {
+  const YAML::Node v = node[key];
+  if (!v || v.IsNull()) return fallback;
+  try {
+    return v.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(join(path, key), "true or false");
+  }
 }
 
 }  // namespace
@@ -77,6 +89,24 @@ ParamSchema ImuPlugin::parameters() const {
                .withDefault(num(s.max_accel_std)).range(0.0, 10.0).greaterThan(0.0).unit("m/s^2"),
            ParamSpec::real("max_wait_s", "no static window after this much data: an input error")
                .withDefault(num(s.max_wait_s)).range(0.0, 3600.0).greaterThan(0.0).unit("s")}),
+      ParamSpec::map(
+          "zero_velocity",
+          "zero-velocity updates on the keyframes of the static start, until motion is detected",
+          {ParamSpec::boolean("enabled", "hold the velocity at zero while the platform rests")
+               .withDefault(o.zero_velocity.enabled ? "true" : "false"),
+           ParamSpec::real("sigma_mps", "standard deviation of the zero velocity")
+               .withDefault(num(o.zero_velocity.sigma_mps)).range(0.0, 10.0).greaterThan(0.0)
+               .unit("m/s"),
+           ParamSpec::real("window_s", "averaging window of the motion detector")
+               .withDefault(num(o.zero_velocity.detector.window_s)).range(0.0, 10.0)
+               .greaterThan(0.0).unit("s"),
+           ParamSpec::real("max_accel_change",
+                           "mean specific force further than this from the rest value: motion")
+               .withDefault(num(o.zero_velocity.detector.max_accel_change)).range(0.0, 10.0)
+               .greaterThan(0.0).unit("m/s^2"),
+           ParamSpec::real("max_gyro_change", "mean gyro further than this from its rest value: motion")
+               .withDefault(num(o.zero_velocity.detector.max_gyro_change)).range(0.0, 1.0)
+               .greaterThan(0.0).unit("rad/s")}),
       ParamSpec::map(
           "initial_state", "the state at the first IMU reading, instead of static detection",
           {ParamSpec::vector("p", 3, "position in w").withDefault("[0, 0, 0]").unit("m"),
@@ -161,6 +191,18 @@ void ImuPlugin::configure(const YAML::Node& params, const PluginContext& context
   o.static_init.max_wait_s = positive(si, "max_wait_s", o.static_init.max_wait_s, si_path, 3600.0);
   o.static_init.config_path = config_path_;
 
+  const YAML::Node zv = params["zero_velocity"];
+  const std::string zv_path = join(config_path_, "zero_velocity");
+  o.zero_velocity.enabled = boolean(zv, "enabled", o.zero_velocity.enabled, zv_path);
+  o.zero_velocity.sigma_mps = positive(zv, "sigma_mps", o.zero_velocity.sigma_mps, zv_path, 10.0);
+  MotionOnsetDetector::Options& detector = o.zero_velocity.detector;
+  detector.window_s = positive(zv, "window_s", detector.window_s, zv_path, 10.0);
+  detector.max_accel_change =
+      positive(zv, "max_accel_change", detector.max_accel_change, zv_path, 10.0);
+  detector.max_gyro_change = positive(zv, "max_gyro_change", detector.max_gyro_change, zv_path, 1.0);
+  detector.max_accel_std = o.static_init.max_accel_std;
+  detector.max_gyro_std = o.static_init.max_gyro_std;
+
   const YAML::Node init = params["initial_state"];
   if (init && !init.IsNull()) {
     const std::string path = join(config_path_, "initial_state");
@@ -237,11 +279,16 @@ void ImuPlugin::consume(const MeasurementData& measurement) {
   last_stamp_ = sample->stamp;
   ImuBuffer& buffer = propagator_->buffer();
   buffer.push(*sample);
+  if (onset_) onset_->add(*sample);
   if (!propagator_->initialized()) {
     if (options_.initial_state) {
       propagator_->setInitialState(sample->stamp, *options_.initial_state);
     } else if (initializer_ && initializer_->add(*sample)) {
       propagator_->setInitialState(initializer_->stamp(), initializer_->state());
+      if (options_.zero_velocity.enabled) {
+        onset_.emplace(options_.zero_velocity.detector, initializer_->meanAccel(),
+                       initializer_->meanGyro(), initializer_->stamp());
+      }
       if (log_ != nullptr) {
         log_->info("static start detected; initial state at t = " +
                    formatSeconds(initializer_->stamp()) + " s");
@@ -322,6 +369,8 @@ void ImuPlugin::emit(WindowBatch& batch) {
     edges_[pair] = Edge{batch.add(factor), factor};
   }
 
+  emitZeroVelocity(kfs, batch);
+
   if (!prior_added_ && !kfs.empty()) {
     if (const auto mean = propagator_->keyframeState(kfs.front().id)) {
       batch.add(std::make_shared<const ImuPriorFactor>(kfs.front().id, *mean, options_.prior));
@@ -330,9 +379,30 @@ void ImuPlugin::emit(WindowBatch& batch) {
   }
 }
 
+void ImuPlugin::emitZeroVelocity(const std::vector<KeyframeInfo>& keyframes, WindowBatch& batch) {
+  if (!onset_) return;
+  for (const KeyframeInfo& k : keyframes) {
+    if (zero_velocity_decided_.count(k.id) != 0) continue;
+    if (onset_->atRest(k.stamp)) {
+      batch.add(std::make_shared<const ZeroVelocityFactor>(k.id, options_.zero_velocity.sigma_mps));
+      zero_velocity_decided_.insert(k.id);
+      ++zero_velocity_added_;
+    } else if (onset_->onset() || k.stamp < onset_->restFrom()) {
+      zero_velocity_decided_.insert(k.id);  // moving (or before the rest): never
+    }
+    // else: the readings around it are not in yet; decided at a later window.
+  }
+}
+
+std::optional<Timestamp> ImuPlugin::motionOnset() const {
+  if (!onset_) return std::nullopt;
+  return onset_->onset();
+}
+
 void ImuPlugin::onMarginalize(MarginalizationBatch& batch) {
   const KeyframeId leaving = batch.leaving();
   propagator_->removeKeyframe(leaving);
+  zero_velocity_decided_.erase(leaving);
   for (auto it = edges_.begin(); it != edges_.end();) {
     if (it->first.first == leaving || it->first.second == leaving) {
       it = edges_.erase(it);  // the kernel marginalises it with the keyframe
@@ -351,8 +421,12 @@ std::vector<ReportValue> ImuPlugin::report() const {
   if (!state) return {};
   const Eigen::Vector3d& ba = state->bias_accel;
   const Eigen::Vector3d& bg = state->bias_gyro;
-  return {{name_ + ".bias_accel", {ba.x(), ba.y(), ba.z()}},
-          {name_ + ".bias_gyro", {bg.x(), bg.y(), bg.z()}}};
+  std::vector<ReportValue> values = {{name_ + ".bias_accel", {ba.x(), ba.y(), ba.z()}},
+                                     {name_ + ".bias_gyro", {bg.x(), bg.y(), bg.z()}}};
+  if (const std::optional<Timestamp> onset = motionOnset()) {
+    values.push_back({name_ + ".motion_onset_s", {toSeconds(*onset)}});
+  }
+  return values;
 }
 
 std::map<std::pair<KeyframeId, KeyframeId>, FactorId> ImuPlugin::factorIds() const {

@@ -10,6 +10,7 @@
 #include "imu_factor.h"
 #include "imu_noise.h"
 #include "imu_propagator.h"
+#include "motion_onset.h"
 #include "static_initializer.h"
 #include "vilog/sensor_plugin.h"
 
@@ -26,7 +27,9 @@ namespace vilog::imu {
 ///   - when a keyframe's bias estimate moved further from a factor's linearisation biases
 ///     than `reintegrate_bias_threshold` (largest component), the factor is re-integrated at
 ///     the new biases (retired and replaced);
-///   - once, the initial prior (ImuPriorFactor, modality P) on the first keyframe.
+///   - once, the initial prior (ImuPriorFactor, modality P) on the first keyframe;
+///   - after a detected static start, a ZeroVelocityFactor on each keyframe before the onset
+///     of motion (MotionOnsetDetector), so that the rest is not dead-reckoned into a drift.
 /// The nav blocks are the kernel's: onMarginalize() names nothing; it forgets the leaving
 /// keyframe and its factors (the kernel marginalises them) and the readings before the new
 /// oldest keyframe.
@@ -42,6 +45,12 @@ class ImuPlugin final : public SensorPlugin {
     double reintegrate_accel = 0.05;  // m/s²
     double reintegrate_gyro = 0.005;  // rad/s
     ImuPriorFactor::Sigmas prior;
+    /// Zero-velocity updates during the static start (only with static detection).
+    struct ZeroVelocity {
+      bool enabled = true;
+      double sigma_mps = 0.005;
+      MotionOnsetDetector::Options detector;
+    } zero_velocity;
   };
 
   ImuPlugin();
@@ -65,6 +74,10 @@ class ImuPlugin final : public SensorPlugin {
   const std::shared_ptr<ImuPropagator>& propagator() const { return propagator_; }
   /// How many factors were re-integrated because the bias moved.
   int reintegrations() const { return reintegrations_; }
+  /// The end of the static start, once motion was detected.
+  std::optional<Timestamp> motionOnset() const;
+  /// How many zero-velocity factors were added.
+  int zeroVelocityFactors() const { return zero_velocity_added_; }
   /// The live IMU factors, keyed by (i, j).
   std::map<std::pair<KeyframeId, KeyframeId>, FactorId> factorIds() const;
 
@@ -75,6 +88,7 @@ class ImuPlugin final : public SensorPlugin {
   };
   void warn(const std::string& message) const;
   std::shared_ptr<const ImuFactor> makeFactor(const KeyframeInfo& a, const KeyframeInfo& b) const;
+  void emitZeroVelocity(const std::vector<KeyframeInfo>& keyframes, WindowBatch& batch);
 
   Options options_;
   std::string name_ = "imu";
@@ -88,6 +102,9 @@ class ImuPlugin final : public SensorPlugin {
   std::set<std::pair<KeyframeId, KeyframeId>> removed_;
   bool prior_added_ = false;
   int reintegrations_ = 0;
+  std::optional<MotionOnsetDetector> onset_;
+  std::set<KeyframeId> zero_velocity_decided_;  // keyframes given a ZUPT, or found moving
+  int zero_velocity_added_ = 0;
 };
 
 }  // namespace vilog::imu

@@ -49,6 +49,8 @@ bool StaticInitializer::add(const ImuSample& sample) {
     state.bias_gyro = mean_g;
     state_ = state;
     stamp_ = window_.back().stamp;
+    mean_accel_ = mean_a;
+    mean_gyro_ = mean_g;
     window_.clear();
     return true;
   }

@@ -40,6 +40,9 @@ class StaticInitializer {
   bool done() const { return state_.has_value(); }
   const NavState& state() const { return *state_; }
   Timestamp stamp() const { return stamp_; }
+  /// The mean specific force and the mean gyro of the static window (once done()).
+  const Eigen::Vector3d& meanAccel() const { return mean_accel_; }
+  const Eigen::Vector3d& meanGyro() const { return mean_gyro_; }
   /// The roll/pitch-from-gravity rotation R_w_b (yaw 0) of a mean specific force.
   static Eigen::Quaterniond attitudeFromGravity(const Eigen::Vector3d& mean_accel_b);
 
@@ -49,6 +52,8 @@ class StaticInitializer {
   std::optional<Timestamp> first_;
   std::optional<NavState> state_;
   Timestamp stamp_ = 0;
+  Eigen::Vector3d mean_accel_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_gyro_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vilog::imu

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "imu_plugin.h"
+#include "zero_velocity_factor.h"
 #include "imu_test_util.h"
 #include "state/state_registry.h"
 #include "vilog/conformance/parameter_checks.h"
@@ -469,6 +470,122 @@ TEST_F(PluginFixture, WaitsForTheDataOfAPair) {
   plugin_->emit(later);
   ASSERT_EQ(later.added.size(), 1u);
   EXPECT_EQ(later.added[0].second->modality(), 'I');
+}
+
+// ---------------------------------------------------------------- zero-velocity updates
+
+// The keyframes that got a ZeroVelocityFactor in a batch.
+std::set<KeyframeId> zeroVelocityKeyframes(const FakeBatch& batch) {
+  std::set<KeyframeId> out;
+  for (const auto& [id, factor] : batch.added) {
+    if (dynamic_cast<const ZeroVelocityFactor*>(factor.get()) != nullptr) out.insert(factor->keyframe());
+  }
+  return out;
+}
+
+TEST_F(PluginFixture, HoldsTheVelocityAtZeroUntilMotionBegins) {
+  make("{static_init: {min_duration_s: 1.0}}");
+  const Eigen::Matrix3d R_rest = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  // At rest from 100 s to 105 s, then shaking (staticStart); initialised at 101 s.
+  const auto samples = staticStart(5.0, R_rest, Eigen::Vector3d(1e-3, 0, -1e-3), 11);
+  auto upTo = [&](double t_s) {
+    std::vector<ImuSample> out;
+    for (const ImuSample& s : samples) {
+      if (s.stamp <= fromSeconds(t_s)) out.push_back(s);
+    }
+    return out;
+  };
+  feed(upTo(103.1));
+  ASSERT_TRUE(plugin_->propagator()->initialized());
+  const NavState rest = plugin_->propagator()->initialState();
+  keyframe(0, fromSeconds(101.0), rest);
+  keyframe(1, fromSeconds(102.0), rest);
+  keyframe(2, fromSeconds(103.0), rest);
+  FakeBatch b1;
+  plugin_->emit(b1);
+  // 103.0 s is not yet covered by a full detector window after it: undecided.
+  EXPECT_EQ(zeroVelocityKeyframes(b1), (std::set<KeyframeId>{0, 1}));
+  EXPECT_FALSE(plugin_->motionOnset().has_value());
+
+  std::vector<ImuSample> rest_of_data;
+  for (const ImuSample& s : samples) {
+    if (s.stamp > fromSeconds(103.1)) rest_of_data.push_back(s);
+  }
+  feed(rest_of_data);
+  keyframe(3, fromSeconds(104.9), rest);
+  keyframe(4, fromSeconds(105.5), rest);
+  FakeBatch b2;
+  plugin_->emit(b2);
+  // 104.9 s: within one window of the onset, not certain: no update; 105.5 s moves.
+  EXPECT_EQ(zeroVelocityKeyframes(b2), (std::set<KeyframeId>{2}));
+  ASSERT_TRUE(plugin_->motionOnset().has_value());
+  EXPECT_GT(*plugin_->motionOnset(), fromSeconds(104.8));
+  EXPECT_LE(*plugin_->motionOnset(), fromSeconds(105.0));
+  EXPECT_EQ(plugin_->zeroVelocityFactors(), 3);
+  FakeBatch b3;
+  plugin_->emit(b3);
+  EXPECT_TRUE(zeroVelocityKeyframes(b3).empty()) << "each keyframe decided once";
+  bool reported = false;
+  for (const ReportValue& v : plugin_->report()) {
+    if (v.key == "imu0.motion_onset_s") {
+      reported = true;
+      EXPECT_DOUBLE_EQ(v.values.at(0), toSeconds(*plugin_->motionOnset()));
+    }
+  }
+  EXPECT_TRUE(reported);
+}
+
+TEST_F(PluginFixture, NoZeroVelocityUpdatesWhenDisabled) {
+  const Eigen::Matrix3d R_rest = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  make("{zero_velocity: {enabled: false}}");
+  feed(staticStart(5.0, R_rest, Eigen::Vector3d::Zero(), 12));
+  keyframe(0, fromSeconds(101.0), plugin_->propagator()->initialState());
+  keyframe(1, fromSeconds(102.0), plugin_->propagator()->initialState());
+  FakeBatch batch;
+  plugin_->emit(batch);
+  EXPECT_EQ(batch.added.size(), 2u) << "the IMU factor and the prior";
+  EXPECT_TRUE(zeroVelocityKeyframes(batch).empty());
+}
+
+TEST_F(PluginFixture, NoZeroVelocityUpdatesWithAGivenInitialState) {
+  // A configured initial state says nothing about rest.
+  const Eigen::Matrix3d R_rest = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  NavState given;
+  given.q_w_b = Eigen::Quaterniond(R_rest);
+  make(initialStateYaml(given));
+  feed(staticStart(5.0, R_rest, Eigen::Vector3d::Zero(), 12));
+  keyframe(0, fromSeconds(101.0), given);
+  keyframe(1, fromSeconds(102.0), given);
+  FakeBatch batch;
+  plugin_->emit(batch);
+  EXPECT_EQ(batch.added.size(), 2u) << "the IMU factor and the prior";
+  EXPECT_TRUE(zeroVelocityKeyframes(batch).empty());
+  EXPECT_FALSE(plugin_->motionOnset().has_value());
+}
+
+TEST(ImuPluginParameters, ZeroVelocityOptionsAreChecked) {
+  RecordingLogger log;
+  PluginContext pc{"imu0", "sensors.imu0", "", &log};
+  auto configure = [&](const std::string& yaml) {
+    auto plugin = std::make_unique<ImuPlugin>();
+    plugin->configure(validateParameters(YAML::Load(yaml), plugin->parameters(), "sensors.imu0"), pc);
+    return plugin;
+  };
+  for (const char* bad : {"{zero_velocity: {sigma_mps: -1}}", "{zero_velocity: {sigma_mps: 0}}",
+                          "{zero_velocity: {enabled: maybe}}", "{zero_velocity: {window: 1}}"}) {
+    try {
+      configure(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("sensors.imu0.zero_velocity."), std::string::npos)
+          << e.what();
+    }
+  }
+  const auto plugin = configure("{zero_velocity: {window_s: 0.5, max_accel_change: 0.1}}");
+  EXPECT_DOUBLE_EQ(plugin->options().zero_velocity.detector.window_s, 0.5);
+  EXPECT_DOUBLE_EQ(plugin->options().zero_velocity.detector.max_accel_change, 0.1);
+  EXPECT_DOUBLE_EQ(plugin->options().zero_velocity.sigma_mps, 0.005);
+  EXPECT_TRUE(plugin->options().zero_velocity.enabled);
 }
 
 }  // namespace
