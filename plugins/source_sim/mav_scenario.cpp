@@ -36,8 +36,13 @@ Scenario makeMavScenario(double duration_s, std::uint64_t seed) {
     turns.push_back(YawTurn{t, rng.uniform(1.2, 2.0), sign * rng.uniform(M_PI / 2, M_PI)});
   }
   const double w = 2 * M_PI / 40.0, phase = rng.uniform(0.0, 2 * M_PI);
+  // 0 on the ground, 1 in the air. On the ground the yaw holds still too (a static start is a
+  // static start): the slow yaw wobble comes in with the take-off and goes out with the landing.
+  auto flying = [&](double t) {
+    return smoothStep((t - t_up) / t_climb) * (1.0 - smoothStep((t - t_down) / t_climb));
+  };
   auto position = [&](double t) {
-    const double fly = smoothStep((t - t_up) / t_climb) * (1.0 - smoothStep((t - t_down) / t_climb));
+    const double fly = flying(t);
     const double hor = smoothStep((t - t_up - 0.5 * t_climb) / t_climb) *
                        (1.0 - smoothStep((t - t_down + 0.5 * t_climb) / t_climb));
     const double tf = t - t_up;
@@ -45,7 +50,7 @@ Scenario makeMavScenario(double duration_s, std::uint64_t seed) {
                            0.25 + fly * (4.0 + 2.0 * std::sin(0.5 * w * tf) * hor));
   };
   auto yawAt = [&](double t) {
-    double yaw = 0.3 * std::sin(0.2 * t);
+    double yaw = 0.3 * std::sin(0.2 * (t - t_up)) * flying(t);
     for (const auto& turn : turns) yaw += turn.angle * smoothStep((t - turn.t) / turn.duration);
     return yaw;
   };

@@ -90,14 +90,22 @@ double deadReckoningError(const std::string& scenario, double t0) {
 TEST(SimImu, UrbanReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("urban", 35.0), 0.01); }
 TEST(SimImu, MavReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("mav", 20.0), 0.01); }
 
+// Both scenarios start truly at rest (no rotation either: the IMU's static initialisation
+// takes the mean gyro there for its bias; the mav once yawed at 3.4 deg/s on the ground).
 TEST(SimImu, StaticStartReadsGravityOnUpAxis) {
-  auto source = makeSource("{scenario: urban, duration_s: 3, noise: false}", {{"imu0", "imu"}});
-  for (const auto& m : drain(*source)) {
-    const auto& s = std::get<ImuSample>(m.data);
-    const Eigen::Vector3d up_b = source->scenario().trajectory.at(rel(*source, s.stamp)).R_w_b.transpose() * Eigen::Vector3d::UnitZ();
-    EXPECT_NEAR((s.accel_b - kGravity * up_b).norm(), 0.0, 1e-9);
-    EXPECT_NEAR(s.gyro_b.norm(), 0.0, 1e-12);
-    EXPECT_LT(up_b.z(), -0.99);  // front-right-down body: up is −z
+  for (const char* scenario : {"urban", "mav"}) {
+    auto source = makeSource(std::string("{scenario: ") + scenario + ", duration_s: 2.5, noise: false}",
+                             {{"imu0", "imu"}});
+    std::size_t readings = 0;
+    for (const auto& m : drain(*source)) {
+      const auto& s = std::get<ImuSample>(m.data);
+      const Eigen::Vector3d up_b = source->scenario().trajectory.at(rel(*source, s.stamp)).R_w_b.transpose() * Eigen::Vector3d::UnitZ();
+      EXPECT_NEAR((s.accel_b - kGravity * up_b).norm(), 0.0, 1e-9) << scenario;
+      EXPECT_NEAR(s.gyro_b.norm(), 0.0, 1e-12) << scenario;
+      EXPECT_LT(up_b.z(), -0.99) << scenario;  // front-right-down body: up is −z
+      ++readings;
+    }
+    EXPECT_GT(readings, 400u) << scenario;
   }
 }
 
