@@ -273,8 +273,39 @@ Report checkFactor(const Factor& factor, kernel::StateRegistryImpl& registry,
     diff_options.relative_step_size = options.relative_step_size;
     const ceres::GradientChecker checker(&cost, &manifolds, diff_options);
     ceres::GradientChecker::ProbeResults results;
-    const bool ok = checker.Probe(parameters.data(), options.jacobian_relative_precision, &results);
-    if (ok) {
+    bool ok = checker.Probe(parameters.data(), options.jacobian_relative_precision, &results);
+    // GradientChecker judges each entry relative to itself, so an entry that is zero by
+    // structure (1e-12 of round-off next to entries of 1e4 in the same row) fails it. Re-judged
+    // against the row's scale: |J − J_num| <= precision · max(|J_num|, largest |J_num| of the
+    // residual's row over all blocks). A wrong Jacobian is wrong at the row's scale and still fails.
+    double worst_scaled = 0.0;
+    if (!ok && results.return_value &&
+        results.local_jacobians.size() == results.local_numeric_jacobians.size()) {
+      const std::size_t blocks = results.local_jacobians.size();
+      const Eigen::Index rows = blocks == 0 ? 0 : results.local_numeric_jacobians[0].rows();
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        double row_scale = 0.0;
+        for (const auto& J : results.local_numeric_jacobians) {
+          if (J.cols() > 0) row_scale = std::max(row_scale, J.row(r).cwiseAbs().maxCoeff());
+        }
+        for (std::size_t b = 0; b < blocks; ++b) {
+          const auto& A = results.local_jacobians[b];
+          const auto& N = results.local_numeric_jacobians[b];
+          for (Eigen::Index c = 0; c < N.cols(); ++c) {
+            const double scale = std::max({std::fabs(N(r, c)), row_scale, 1e-300});
+            worst_scaled = std::max(worst_scaled, std::fabs(A(r, c) - N(r, c)) / scale);
+          }
+        }
+      }
+      if (worst_scaled <= options.jacobian_relative_precision) ok = true;
+    }
+    if (ok && worst_scaled > 0.0) {
+      report.pass(p + ".jacobians", "agree with central differences in the tangent space "
+                                    "(max error " + number(worst_scaled) +
+                                    " relative to each residual row's scale <= " +
+                                    number(options.jacobian_relative_precision) +
+                                    "; entries that are zero by structure carry round-off)");
+    } else if (ok) {
       report.pass(p + ".jacobians", "agree with central differences in the tangent space "
                                     "(max relative error " +
                                         number(results.maximum_relative_error) + " <= " +
