@@ -8,6 +8,7 @@ set(VILOG_IMU_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/motion_onset.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/preintegration.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/static_initializer.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/zero_rotation_factor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/zero_velocity_factor.cpp
   CACHE INTERNAL "sources of the imu sensor plugin (without its registration)")
 

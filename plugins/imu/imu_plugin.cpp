@@ -7,6 +7,7 @@
 
 #include "vilog/errors.h"
 #include "vilog/state_names.h"
+#include "zero_rotation_factor.h"
 #include "zero_velocity_factor.h"
 
 namespace vilog::imu {
@@ -97,6 +98,9 @@ ParamSchema ImuPlugin::parameters() const {
            ParamSpec::real("sigma_mps", "standard deviation of the zero velocity")
                .withDefault(num(o.zero_velocity.sigma_mps)).range(0.0, 10.0).greaterThan(0.0)
                .unit("m/s"),
+           ParamSpec::real("sigma_rad", "standard deviation of the zero rotation between keyframes at rest")
+               .withDefault(num(o.zero_velocity.sigma_rad)).range(0.0, 1.0).greaterThan(0.0)
+               .unit("rad"),
            ParamSpec::real("window_s", "averaging window of the motion detector")
                .withDefault(num(o.zero_velocity.detector.window_s)).range(0.0, 10.0)
                .greaterThan(0.0).unit("s"),
@@ -195,6 +199,7 @@ void ImuPlugin::configure(const YAML::Node& params, const PluginContext& context
   const std::string zv_path = join(config_path_, "zero_velocity");
   o.zero_velocity.enabled = boolean(zv, "enabled", o.zero_velocity.enabled, zv_path);
   o.zero_velocity.sigma_mps = positive(zv, "sigma_mps", o.zero_velocity.sigma_mps, zv_path, 10.0);
+  o.zero_velocity.sigma_rad = positive(zv, "sigma_rad", o.zero_velocity.sigma_rad, zv_path, 1.0);
   MotionOnsetDetector::Options& detector = o.zero_velocity.detector;
   detector.window_s = positive(zv, "window_s", detector.window_s, zv_path, 10.0);
   detector.max_accel_change =
@@ -386,11 +391,21 @@ void ImuPlugin::emitZeroVelocity(const std::vector<KeyframeInfo>& keyframes, Win
     if (onset_->atRest(k.stamp)) {
       batch.add(std::make_shared<const ZeroVelocityFactor>(k.id, options_.zero_velocity.sigma_mps));
       zero_velocity_decided_.insert(k.id);
+      at_rest_.insert(k.id);
       ++zero_velocity_added_;
     } else if (onset_->onset() || k.stamp < onset_->restFrom()) {
       zero_velocity_decided_.insert(k.id);  // moving (or before the rest): never
     }
     // else: the readings around it are not in yet; decided at a later window.
+  }
+  for (std::size_t k = 1; k < keyframes.size(); ++k) {
+    const std::pair<KeyframeId, KeyframeId> pair{keyframes[k - 1].id, keyframes[k].id};
+    if (at_rest_.count(pair.first) == 0 || at_rest_.count(pair.second) == 0 ||
+        !zero_rotation_pairs_.insert(pair).second) {
+      continue;
+    }
+    batch.add(std::make_shared<const ZeroRotationFactor>(pair.first, pair.second,
+                                                         options_.zero_velocity.sigma_rad));
   }
 }
 
@@ -403,6 +418,10 @@ void ImuPlugin::onMarginalize(MarginalizationBatch& batch) {
   const KeyframeId leaving = batch.leaving();
   propagator_->removeKeyframe(leaving);
   zero_velocity_decided_.erase(leaving);
+  at_rest_.erase(leaving);
+  for (auto it = zero_rotation_pairs_.begin(); it != zero_rotation_pairs_.end();) {
+    it = it->first == leaving || it->second == leaving ? zero_rotation_pairs_.erase(it) : std::next(it);
+  }
   for (auto it = edges_.begin(); it != edges_.end();) {
     if (it->first.first == leaving || it->first.second == leaving) {
       it = edges_.erase(it);  // the kernel marginalises it with the keyframe

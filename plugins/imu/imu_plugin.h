@@ -29,7 +29,8 @@ namespace vilog::imu {
 ///     the new biases (retired and replaced);
 ///   - once, the initial prior (ImuPriorFactor, modality P) on the first keyframe;
 ///   - after a detected static start, a ZeroVelocityFactor on each keyframe before the onset
-///     of motion (MotionOnsetDetector), so that the rest is not dead-reckoned into a drift.
+///     of motion (MotionOnsetDetector), so that the rest is not dead-reckoned into a drift, and
+///     a ZeroRotationFactor between each two consecutive such keyframes (the gyro bias).
 /// The nav blocks are the kernel's: onMarginalize() names nothing; it forgets the leaving
 /// keyframe and its factors (the kernel marginalises them) and the readings before the new
 /// oldest keyframe.
@@ -49,6 +50,7 @@ class ImuPlugin final : public SensorPlugin {
     struct ZeroVelocity {
       bool enabled = true;
       double sigma_mps = 0.005;
+      double sigma_rad = 2e-5;
       MotionOnsetDetector::Options detector;
     } zero_velocity;
   };
@@ -104,6 +106,8 @@ class ImuPlugin final : public SensorPlugin {
   int reintegrations_ = 0;
   std::optional<MotionOnsetDetector> onset_;
   std::set<KeyframeId> zero_velocity_decided_;  // keyframes given a ZUPT, or found moving
+  std::set<KeyframeId> at_rest_;                // keyframes given a ZUPT
+  std::set<std::pair<KeyframeId, KeyframeId>> zero_rotation_pairs_;
   int zero_velocity_added_ = 0;
 };
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "imu_plugin.h"
+#include "zero_rotation_factor.h"
 #include "zero_velocity_factor.h"
 #include "imu_test_util.h"
 #include "state/state_registry.h"
@@ -483,6 +484,15 @@ std::set<KeyframeId> zeroVelocityKeyframes(const FakeBatch& batch) {
   return out;
 }
 
+// The (i, j) pairs that got a ZeroRotationFactor in a batch.
+std::set<std::pair<KeyframeId, KeyframeId>> zeroRotationPairs(const FakeBatch& batch) {
+  std::set<std::pair<KeyframeId, KeyframeId>> out;
+  for (const auto& [id, factor] : batch.added) {
+    if (const auto* f = dynamic_cast<const ZeroRotationFactor*>(factor.get())) out.insert({f->from(), f->to()});
+  }
+  return out;
+}
+
 TEST_F(PluginFixture, HoldsTheVelocityAtZeroUntilMotionBegins) {
   make("{static_init: {min_duration_s: 1.0}}");
   const Eigen::Matrix3d R_rest = Eigen::Vector3d(1, -1, -1).asDiagonal();
@@ -505,6 +515,8 @@ TEST_F(PluginFixture, HoldsTheVelocityAtZeroUntilMotionBegins) {
   plugin_->emit(b1);
   // 103.0 s is not yet covered by a full detector window after it: undecided.
   EXPECT_EQ(zeroVelocityKeyframes(b1), (std::set<KeyframeId>{0, 1}));
+  using Pairs = std::set<std::pair<KeyframeId, KeyframeId>>;
+  EXPECT_EQ(zeroRotationPairs(b1), (Pairs{{0, 1}}));
   EXPECT_FALSE(plugin_->motionOnset().has_value());
 
   std::vector<ImuSample> rest_of_data;
@@ -518,6 +530,7 @@ TEST_F(PluginFixture, HoldsTheVelocityAtZeroUntilMotionBegins) {
   plugin_->emit(b2);
   // 104.9 s: within one window of the onset, not certain: no update; 105.5 s moves.
   EXPECT_EQ(zeroVelocityKeyframes(b2), (std::set<KeyframeId>{2}));
+  EXPECT_EQ(zeroRotationPairs(b2), (Pairs{{1, 2}})) << "none to the moving keyframes";
   ASSERT_TRUE(plugin_->motionOnset().has_value());
   EXPECT_GT(*plugin_->motionOnset(), fromSeconds(104.8));
   EXPECT_LE(*plugin_->motionOnset(), fromSeconds(105.0));
@@ -525,6 +538,7 @@ TEST_F(PluginFixture, HoldsTheVelocityAtZeroUntilMotionBegins) {
   FakeBatch b3;
   plugin_->emit(b3);
   EXPECT_TRUE(zeroVelocityKeyframes(b3).empty()) << "each keyframe decided once";
+  EXPECT_TRUE(zeroRotationPairs(b3).empty());
   bool reported = false;
   for (const ReportValue& v : plugin_->report()) {
     if (v.key == "imu0.motion_onset_s") {

@@ -12,6 +12,8 @@
 #include "vilog/conformance/factor_checks.h"
 #include "vilog/constants.h"
 #include "vilog/state_names.h"
+#include "vilog/so3.h"
+#include "zero_rotation_factor.h"
 #include "zero_velocity_factor.h"
 
 namespace vilog::imu {
@@ -129,6 +131,44 @@ TEST(ZeroVelocityFactor, PassesTheKit) {
   report = conformance::checkFactor(factor, registry, options);
   EXPECT_TRUE(report.allPassed()) << report.format();
   EXPECT_THROW(ZeroVelocityFactor(4, 0.0), std::invalid_argument);
+}
+
+// Puts a pose block [p, q x y z w] for keyframe k.
+void putPose(kernel::StateRegistryImpl& registry, KeyframeId k, const Eigen::Vector3d& p,
+             const Eigen::Quaterniond& q) {
+  double x[7] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
+  if (double* existing = registry.find(state_names::navPose(k))) {
+    std::copy(x, x + 7, existing);
+  } else {
+    registry.create(state_names::navPose(k), ManifoldKind::kPose, 0, x, "kernel", k);
+  }
+}
+
+TEST(ZeroRotationFactor, PassesTheKitAtRestAndAwayFromIt) {
+  kernel::StateRegistryImpl registry;
+  const Eigen::Quaterniond q_rest = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                                                       Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  putPose(registry, 3, Eigen::Vector3d(1, 2, 3), q_rest);
+  putPose(registry, 4, Eigen::Vector3d(1, 2, 3.001), q_rest);  // positions do not matter
+  const ZeroRotationFactor factor(3, 4, 1e-4);
+  EXPECT_EQ(factor.modality(), modality::kImu);
+  EXPECT_EQ(factor.keyframe(), 4u);
+  conformance::FactorCheckOptions options;
+  options.expected_residual_dim = 3;
+  conformance::Report report = conformance::checkFactor(factor, registry, options);
+  EXPECT_TRUE(report.allPassed()) << report.format();
+
+  // Turned by 0.2 rad about a tilted axis: e = Log(R_iᵀ R_j) / σ, and the Jacobians still agree.
+  const Eigen::Vector3d turn(0.1, -0.15, 0.08);
+  putPose(registry, 4, Eigen::Vector3d(1, 2, 3), (q_rest * so3::exp(turn)).normalized());
+  const double* params[] = {registry.find(state_names::navPose(3)), registry.find(state_names::navPose(4))};
+  double e[3];
+  ASSERT_TRUE(factor.evaluate(params, e, nullptr));
+  EXPECT_LT((Eigen::Vector3d(e[0], e[1], e[2]) - turn / 1e-4).norm(), 1e-6);
+  options.expect_zero_residual = false;
+  report = conformance::checkFactor(factor, registry, options);
+  EXPECT_TRUE(report.allPassed()) << report.format();
+  EXPECT_THROW(ZeroRotationFactor(3, 4, -1.0), std::invalid_argument);
 }
 
 }  // namespace
