@@ -5,8 +5,11 @@
 #include <cmath>
 #include <map>
 
+#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+
+#include "vilog/parameters.h"
 #include <Eigen/Eigenvalues>
 #include <spdlog/spdlog.h>
 
@@ -42,7 +45,12 @@ GraphManager::GraphManager(StateRegistryImpl& states, const ServiceRegistry& ser
       options_(std::move(options)),
       policy_(std::move(policy)),
       log_(log),
-      problem_(std::make_unique<ceres::Problem>(windowProblemOptions())) {}
+      judged_loss_(std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::DO_NOT_TAKE_OWNERSHIP)),
+      problem_(std::make_unique<ceres::Problem>(windowProblemOptions())) {
+  if (options_.first_stage_huber > 0.0) {
+    first_stage_loss_ = std::make_unique<ceres::HuberLoss>(options_.first_stage_huber);
+  }
+}
 
 GraphManager::~GraphManager() = default;
 
@@ -53,6 +61,14 @@ void GraphManager::warn(const std::string& message) const {
     log_->warn(message);
   } else {
     spdlog::warn("[graph] {}", message);
+  }
+}
+
+void GraphManager::debug(const std::string& message) const {
+  if (log_ != nullptr) {
+    log_->debug(message);
+  } else {
+    spdlog::debug("[graph] {}", message);
   }
 }
 
@@ -228,7 +244,11 @@ FactorId GraphManager::addFactor(const std::string& owner, std::shared_ptr<const
   auto cost = std::make_unique<FactorCostFunction>(factor, states_);
   const std::vector<double*> parameters = gatherParameterBlocks(*factor, states_);
   for (const std::string& name : factor->blocks()) registerBlock(name);
-  ceres::ResidualBlockId residual = problem_->AddResidualBlock(cost.release(), nullptr, parameters);
+  // The policy judges every modality but the IMU and the priors: those get the first stage's
+  // robust loss (switched off for the second stage).
+  const bool judged = factor->modality() != modality::kImu && factor->modality() != modality::kPrior;
+  ceres::ResidualBlockId residual = problem_->AddResidualBlock(
+      cost.release(), judged ? judged_loss_.get() : nullptr, parameters);
   return factors_.add(std::move(factor), owner, residual);
 }
 
@@ -311,6 +331,13 @@ void GraphManager::runSolver(int iterations) {
     solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   }
   solver.max_num_iterations = iterations;
+  // Ceres' default first radius (1e4) damps the directions only the weak factors see (the
+  // IMU factors carry ~1e6 times the information of a GNSS fix): the first steps are so small
+  // that the function tolerance stops the solve far from the optimum, and the policy then
+  // judges fixes against an unconverged window (urban IG 600 s: 72 clean fixes culled at 1e4,
+  // 23 at 1e6). Much larger (1e8, 1e10) lets the first steps run along the gauge directions
+  // that only the loose initial prior holds before the heading alignment (metres of jump).
+  solver.initial_trust_region_radius = options_.initial_trust_region_radius;
   solver.num_threads = options_.threads;
   solver.function_tolerance = options_.function_tolerance;
   solver.gradient_tolerance = options_.gradient_tolerance;
@@ -352,6 +379,8 @@ void GraphManager::cull(WindowRecord& record) {
          e.what());
     return;
   }
+  std::map<FactorId, const FactorResidual*> judged;  // every active factor is in the input
+  for (const FactorResidual& r : input) judged[r.id] = &r;
   for (FactorId id : decision.remove) {
     const FactorEntry* entry = factors_.find(id);
     if (entry == nullptr) {
@@ -364,6 +393,11 @@ void GraphManager::cull(WindowRecord& record) {
            std::string(1, m) + "': refused (IMU and prior factors are never culled)");
       continue;
     }
+    const FactorResidual& r = *judged.at(id);
+    debug("window " + std::to_string(window_index_) + ": culled factor " + std::to_string(id) +
+          " of '" + entry->owner + "' (modality '" + std::string(1, m) + "', keyframe " +
+          std::to_string(r.keyframe) + " at t = " + formatSeconds(r.stamp) + " s, D = " +
+          formatParamNumber(r.d2) + ", dim " + std::to_string(r.dim) + ")");
     removeActiveFactor(id, FactorExit::kCulled);
   }
   record.degraded = decision.degraded;
@@ -607,9 +641,11 @@ WindowResult GraphManager::solveWindow() {
   reapplyStatus();
   countFactors(record.factors_before);
   // The first window after a world-frame change converges before the policy judges it.
+  judged_loss_->Reset(first_stage_loss_.get(), ceres::DO_NOT_TAKE_OWNERSHIP);
   runSolver(world_transforms_.empty()
                 ? options_.lm_iterations_first
                 : std::max(options_.lm_iterations_first, options_.lm_iterations_after_world_change));
+  judged_loss_->Reset(nullptr, ceres::DO_NOT_TAKE_OWNERSHIP);
   cull(record);
   countFactors(record.factors_after);
   runSolver(options_.lm_iterations_second);

@@ -1,5 +1,7 @@
 #pragma once
 #include <memory>
+
+#include <ceres/loss_function.h>
 #include <optional>
 #include <set>
 #include <string>
@@ -152,6 +154,7 @@ class GraphManager final : public vilog::GraphAccess {
   std::string topologyOfNewest() const;
   void fail(const std::string& sensor, Modality modality, const std::string& reason);
   void warn(const std::string& message) const;
+  void debug(const std::string& message) const;
   KeyframeEstimate estimateOf(const KeyframeInfo& info) const;
 
   StateRegistryImpl& states_;
@@ -160,6 +163,11 @@ class GraphManager final : public vilog::GraphAccess {
   std::shared_ptr<ElasticPolicy> policy_;
   const Logger* log_;
   std::vector<Sensor> sensors_;
+  // The first stage's robust loss on the judged factors (GraphOptions::first_stage_huber):
+  // one wrapper shared by their residual blocks, switched between the Cauchy loss and none
+  // (declared before problem_, which uses it without owning it).
+  std::unique_ptr<ceres::LossFunction> first_stage_loss_;
+  std::unique_ptr<ceres::LossFunctionWrapper> judged_loss_;
   std::unique_ptr<ceres::Problem> problem_;
   KeyframeSet keyframes_;
   FactorSet factors_;

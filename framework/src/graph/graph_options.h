@@ -26,10 +26,19 @@ struct KeyframeOptions {
 ///   marginalize       true: the leaving keyframe goes into the prior; false: it is dropped.
 ///   threads           solver threads.
 ///   function/gradient/parameter_tolerance   ceres::Solver::Options' stopping tolerances.
+///   initial_trust_region_radius   ceres::Solver::Options' first LM radius (1/μ); see runSolver.
 ///   lm_iterations_after_world_change  N1 of the first window after transformWorld: the
 ///                     estimate has just been moved by metres, and N1 = 4 steps from there leave
 ///                     the newly consistent factors (GNSS) looking inconsistent to the policy,
 ///                     which would cull them all (sticky) and lock the estimator out.
+///   first_stage_huber   δ of the Huber loss (on the whitened residual norm) of the factors the
+///                     policy judges (not I, not P), in the first stage only; 0 turns it off.
+///                     Without it one gross outlier (a 10 m multipath fix against 5 cm fixes)
+///                     drags the stage-1 estimate so far that the policy finds the window's clean
+///                     fixes inconsistent too and culls them, for good (measured, urban IG 600 s:
+///                     72 of 565 clean fixes culled without, 2 with δ = 3; a Cauchy loss of the
+///                     same scale culled 9 and was 3.5x slower). D and the second stage stay as
+///                     Algorithm 1 has them: no loss.
 ///   eigen_threshold   eigenvalues of the Schur complement below it are dropped (as VINS-Mono).
 ///   observability_threshold  an eigenvalue of Λ_θ above it counts toward its rank (eq. 18).
 struct GraphOptions {
@@ -38,8 +47,10 @@ struct GraphOptions {
   int lm_iterations_second = 6;
   int lm_iterations_after_world_change = 50;
   bool marginalize = true;
+  double first_stage_huber = 3.0;
   int threads = 1;
   KeyframeOptions keyframe;
+  double initial_trust_region_radius = 1e6;
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
