@@ -67,8 +67,10 @@ std::optional<AlignmentResult> alignHeading(const std::vector<AlignmentPair>& pa
     const Eigen::Quaterniond q(Eigen::AngleAxisd(fit.yaw, Eigen::Vector3d::UnitZ()));
     double sum_sq = 0.0, worst = -1.0;
     std::size_t worst_at = 0;
+    std::vector<double> residuals;
     for (std::size_t k = 0; k < idx.size(); ++k) {
       const double r = (q * pairs[idx[k]].p_old + fit.t - pairs[idx[k]].p_enu).norm();
+      residuals.push_back(r);
       sum_sq += r * r;
       if (r > worst) {
         worst = r;
@@ -76,7 +78,10 @@ std::optional<AlignmentResult> alignHeading(const std::vector<AlignmentPair>& pa
       }
     }
     const double rms = std::sqrt(sum_sq / static_cast<double>(idx.size()));
-    if (rms <= options.max_rms_m) {
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    const double median = residuals[residuals.size() / 2];
+    const bool outlier = worst > options.outlier_factor * median && worst > options.outlier_floor_m;
+    if (rms <= options.max_rms_m && !outlier) {
       result.T_enu_old = Pose(fit.t, q);
       result.yaw_rad = fit.yaw;
       result.rms_m = rms;

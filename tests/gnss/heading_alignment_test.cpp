@@ -90,6 +90,7 @@ TEST(HeadingAlignment, OutlierIsDroppedByTheRetry) {
   // Without the retry the fit is visibly off.
   AlignmentOptions lax;
   lax.max_rms_m = 100.0;
+  lax.outlier_factor = 1e9;
   const auto skewed = alignHeading(input, lax);
   ASSERT_TRUE(skewed.has_value());
   EXPECT_GT(skewed->rms_m, 1.0);
@@ -102,6 +103,27 @@ TEST(HeadingAlignment, OutlierIsDroppedByTheRetry) {
   EXPECT_LT(yawError(result->yaw_rad, frame.yaw), 6e-3);
   EXPECT_GT(yawError(skewed->yaw_rad, frame.yaw), 3.0 * yawError(result->yaw_rad, frame.yaw));
   EXPECT_LT(result->rms_m, 0.15);
+}
+
+TEST(HeadingAlignment, AnOutlierUnderTheRmsGateIsDroppedAgainstTheMedian) {
+  // A 1.5 m multipath fix among 5 cm ones: the RMS stays under a lax gate (3 m), but the
+  // residual is > 5x the median, so it still goes; clean data lose nothing to the median rule.
+  const Frame frame;
+  std::vector<AlignmentPair> input = pairs(frame, 0.05, 12);
+  AlignmentOptions gate;
+  gate.max_rms_m = 3.0;
+  const auto clean = alignHeading(input, gate);
+  ASSERT_TRUE(clean.has_value());
+  EXPECT_TRUE(clean->rejected.empty());
+  input[3].p_enu += Eigen::Vector3d(0.9, 1.2, 0.0);
+  const auto result = alignHeading(input, gate);
+  ASSERT_TRUE(result.has_value());
+  ASSERT_EQ(result->rejected.size(), 1u);
+  EXPECT_EQ(result->rejected[0], 3u);
+  gate.outlier_factor = 1e9;  // without the median rule it is kept
+  const auto kept = alignHeading(input, gate);
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_TRUE(kept->rejected.empty());
 }
 
 TEST(HeadingAlignment, RefusesShortOrFewOrStaticTracks) {
