@@ -26,8 +26,16 @@ function(vilog_add_test name)
   endif()
   # ctest names read <area>.<Suite>.<Test> so that `ctest -R <area>` selects an area.
   string(REGEX REPLACE "^test_" "" prefix ${name})
+  # gtest_discover_tests (CMake 3.25) loses all but the first item of a list-valued LABELS
+  # property on its way into the discovery script: the first label goes to the tests, the
+  # others to the folder's LABELS property, which CTest adds to every test of the folder.
+  set(other_labels ${ARG_LABELS})
+  list(POP_FRONT other_labels first_label)
+  if(other_labels)
+    set_property(DIRECTORY APPEND PROPERTY LABELS ${other_labels})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       TEST_PREFIX "${prefix}." PROPERTIES LABELS "${ARG_LABELS}")
+                       TEST_PREFIX "${prefix}." PROPERTIES LABELS "${first_label}")
 endfunction()
 
 file(GLOB VILOG_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -10,3 +10,9 @@ add_test(NAME long.urban_ig_1200s
           ${PROJECT_SOURCE_DIR}/configs/sim/urban_ig.yaml ${CMAKE_CURRENT_BINARY_DIR}/urban_ig_1200
           0.10 0.3)
 set_tests_properties(long.urban_ig_1200s PROPERTIES LABELS long TIMEOUT 3600)
+
+# The elastic behaviour of `vilog run` (chi2 culling of multipath fixes against the simulator's
+# outlier list, keep_all as the baseline, an IMU-bridged GNSS outage).
+vilog_add_test(test_elastic SOURCES elastic_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_elastic vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
+                 vilog_plugin_chi2 vilog_plugin_keep_all)

@@ -1,0 +1,504 @@
+// The elastic behaviour of `vilog run` end to end on the simulated urban IG scenario: the chi2
+// policy culls the simulator's multipath GNSS fixes (judged against its own outlier list), the
+// keep_all policy keeps them and pays in accuracy, and the IMU bridges a 60 s GNSS outage with
+// no jump larger than the error when GNSS returns.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs the built `vilog` with `args`; stdout and stderr (the log) go to `output`.
+// Returns the exit code, or -1 if the program could not be started or did not exit.
+int runVilog(const std::string& args, std::string* output) {
+  const std::string command = std::string(VILOG_EXECUTABLE) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  std::array<char, 4096> buffer{};
+  std::string text;
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  *output = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> readLines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  for (std::string field; std::getline(ss, field, ',');) fields.push_back(field);
+  return fields;
+}
+
+// "1700000121.370000000" -> 1700000121370000000 ns, exactly (no round trip through a double, so
+// that a stamp from the log matches a stamp from a CSV file). Nine fraction digits at most.
+std::int64_t secondsTextToNs(const std::string& text) {
+  const std::size_t dot = text.find('.');
+  const std::int64_t whole = std::stoll(text.substr(0, dot));
+  std::string fraction = dot == std::string::npos ? "" : text.substr(dot + 1);
+  fraction.resize(9, '0');
+  return whole * 1000000000LL + std::stoll(fraction);
+}
+
+double nsToSeconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+// One pose line of a TUM file: stamp, position and the 7 raw numbers (for the finiteness check).
+struct TumPose {
+  std::int64_t stamp_ns = 0;
+  Eigen::Vector3d p_w_b = Eigen::Vector3d::Zero();
+  std::array<double, 7> values{};
+};
+
+// A TUM trajectory (`t tx ty tz qx qy qz qw`, `#` lines skipped). A line that does not have eight
+// numbers fails the calling test.
+std::vector<TumPose> readTum(const fs::path& p) {
+  std::vector<TumPose> poses;
+  for (const std::string& line : readLines(p)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string stamp;
+    ss >> stamp;
+    TumPose pose;
+    pose.stamp_ns = secondsTextToNs(stamp);
+    for (double& v : pose.values) {
+      std::string word;
+      ss >> word;
+      v = word.empty() ? std::nan("") : std::strtod(word.c_str(), nullptr);
+    }
+    pose.p_w_b = Eigen::Vector3d(pose.values[0], pose.values[1], pose.values[2]);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+// Ground-truth position at `stamp_ns`, linear between the two surrounding truth samples (100 Hz;
+// the keyframe stamps fall on samples, the interpolation only covers odd stamps).
+std::optional<Eigen::Vector3d> truthAt(const std::vector<TumPose>& truth, std::int64_t stamp_ns) {
+  const auto it = std::lower_bound(truth.begin(), truth.end(), stamp_ns,
+                                   [](const TumPose& a, std::int64_t t) { return a.stamp_ns < t; });
+  if (it == truth.end()) return std::nullopt;
+  if (it->stamp_ns == stamp_ns) return it->p_w_b;
+  if (it == truth.begin()) return std::nullopt;
+  const TumPose& a = *(it - 1);
+  const double s = static_cast<double>(stamp_ns - a.stamp_ns) /
+                   static_cast<double>(it->stamp_ns - a.stamp_ns);
+  return a.p_w_b + s * (it->p_w_b - a.p_w_b);
+}
+
+// Position error of one estimated pose against the truth (no alignment: the estimate is in the
+// ENU frame of the simulator's origin once GNSS has aligned the heading).
+double positionError(const std::vector<TumPose>& truth, const TumPose& pose) {
+  const std::optional<Eigen::Vector3d> p = truthAt(truth, pose.stamp_ns);
+  return p ? (pose.p_w_b - *p).norm() : std::nan("");
+}
+
+// Stamps of the fixes of a GNSS stream file (`stamp_ns,...` after the header).
+std::vector<std::int64_t> readFixStamps(const fs::path& p) {
+  std::vector<std::int64_t> stamps;
+  const std::vector<std::string> lines = readLines(p);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty() || lines[i][0] == '#') continue;
+    stamps.push_back(std::stoll(splitCsv(lines[i]).at(0)));
+  }
+  return stamps;
+}
+
+// Stamps of the simulator's multipath outliers of `sensor` (gnss_outliers.csv:
+// `# sensor,stamp_ns,stamp_s,offset_e_m,offset_n_m,offset_u_m`).
+std::set<std::int64_t> readOutlierStamps(const fs::path& p, const std::string& sensor) {
+  std::set<std::int64_t> stamps;
+  for (const std::string& line : readLines(p)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> f = splitCsv(line);
+    if (f.size() >= 2 && f[0] == sensor) stamps.insert(std::stoll(f[1]));
+  }
+  return stamps;
+}
+
+// Keyframe stamps of the GNSS factors the graph culled, from the `-v` log lines
+// `window W: culled factor F of 'gnss0' (modality 'G', keyframe K at t = S s, D = ..., dim 3)`.
+// A GNSS factor sits on a keyframe at its fix's time, so S is the fix stamp.
+std::set<std::int64_t> culledGnssStamps(const std::string& log, const std::string& sensor) {
+  static const std::regex kCulled(
+      R"(culled factor [0-9]+ of '([^']+)' \(modality 'G', keyframe [0-9]+ at t = ([0-9.]+) s)");
+  std::set<std::int64_t> stamps;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), kCulled);
+       it != std::sregex_iterator(); ++it) {
+    if ((*it)[1] == sensor) stamps.insert(secondsTextToNs((*it)[2]));
+  }
+  return stamps;
+}
+
+std::size_t countCulledLines(const std::string& log) {
+  std::size_t n = 0;
+  for (std::size_t at = log.find("culled factor"); at != std::string::npos;
+       at = log.find("culled factor", at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// Stamps of the fixes the GNSS plugin dropped with a warning (`GNSS fix at S dropped: ...`):
+// never factors, so never judged by the policy.
+std::set<std::int64_t> droppedFixStamps(const std::string& log) {
+  static const std::regex kDropped(R"(GNSS fix at ([0-9.]+) dropped)");
+  std::set<std::int64_t> stamps;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), kDropped);
+       it != std::sregex_iterator(); ++it) {
+    stamps.insert(secondsTextToNs((*it)[1]));
+  }
+  return stamps;
+}
+
+// topology.csv as rows of named columns.
+std::vector<std::map<std::string, std::string>> readTopology(const fs::path& p) {
+  const std::vector<std::string> lines = readLines(p);
+  std::vector<std::map<std::string, std::string>> rows;
+  if (lines.empty()) return rows;
+  const std::vector<std::string> header = splitCsv(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = splitCsv(lines[i]);
+    std::map<std::string, std::string> row;
+    for (std::size_t c = 0; c < header.size() && c < f.size(); ++c) row[header[c]] = f[c];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double summaryValue(const fs::path& run, const std::string& key) {
+  const YAML::Node summary = YAML::LoadFile((run / "summary.json").string());
+  return summary[key].IsScalar() ? summary[key].as<double>() : std::nan("");
+}
+
+fs::path scratchRoot(const std::string& name) {
+  const fs::path root =
+      fs::temp_directory_path() / ("vilog_elastic_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  return root;
+}
+
+const std::string kConfig = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml";
+const std::string kGnss = "gnss0";
+constexpr int kWindowKeyframes = 20;  // estimator.window of configs/sim/urban.yaml
+
+// ---------------------------------------------------------------------------------------------
+// Multipath outliers: chi2 against keep_all on the same 400 s of data.
+//
+// The outlier rate is raised from the suite's 1 % to 5 % to get enough outliers in a short run:
+// at 1 % even 600 s have only 4 judged outliers; at 5 % these 400 s have 17 (the simulator draws
+// its random numbers for every fix whatever the rate, so the 1 % outliers are among the 5 %
+// ones). Offsets are 2–20 m in a random direction (sim defaults), the fixes' σ 5 cm horizontal,
+// 10 cm vertical. (At 5 % the outliers of the first 48 s also reach the heading alignment: its
+// fit RMS is 1.9 m instead of 0.13 m.)
+class MultipathOutliers : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = scratchRoot("multipath");
+    const std::string sets =
+        " --set source.duration_s=400 --set source.gnss.outlier_rate=0.05";
+    chi2_status_ =
+        runVilog("-v run " + kConfig + sets + " --out " + (root_ / "chi2").string(), &chi2_log_);
+    // keep_all takes no parameters: the whole policy map is replaced (the suite's chi2 keys
+    // would be refused as unknown).
+    keep_all_status_ = runVilog("-v run " + kConfig + sets + " --set 'policy={plugin: keep_all}'" +
+                                    " --out " + (root_ / "keep_all").string(),
+                                &keep_all_log_);
+    sim_status_ = runVilog("sim " + kConfig + sets + " --out " + (root_ / "data").string(),
+                           &sim_log_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static fs::path root_;
+  static std::string chi2_log_, keep_all_log_, sim_log_;
+  static int chi2_status_, keep_all_status_, sim_status_;
+};
+
+fs::path MultipathOutliers::root_;
+std::string MultipathOutliers::chi2_log_, MultipathOutliers::keep_all_log_,
+    MultipathOutliers::sim_log_;
+int MultipathOutliers::chi2_status_ = -1, MultipathOutliers::keep_all_status_ = -1,
+    MultipathOutliers::sim_status_ = -1;
+
+TEST_F(MultipathOutliers, ChiSquareCullsTheMultipathFixesAndKeepsTheCleanOnes) {
+  ASSERT_EQ(chi2_status_, 0) << chi2_log_;
+  ASSERT_EQ(sim_status_, 0) << sim_log_;
+  const fs::path run = root_ / "chi2";
+  const fs::path data = root_ / "data";
+
+  // The judged span of fixes. Excluded from the counts:
+  // - every fix up to the first window that holds a GNSS factor (topology.csv G_after > 0):
+  //   the first fix precedes the first keyframe (dropped with a warning), and the fixes before
+  //   the heading alignment (~48 s) are used by the alignment, not given to the policy;
+  // - the fixes on the last `window` keyframes: the run ends before the policy has seen them
+  //   through their keyframe's life in the window (a fix can be culled several windows after
+  //   its factor was added);
+  // - any fix the GNSS plugin dropped with a warning (never a factor).
+  std::optional<std::int64_t> first_gnss_window;
+  for (const auto& row : readTopology(run / "topology.csv")) {
+    if (std::stoi(row.at("G_after")) > 0) {
+      first_gnss_window = secondsTextToNs(row.at("newest_stamp"));
+      break;
+    }
+  }
+  ASSERT_TRUE(first_gnss_window) << "no window ever held a GNSS factor";
+  const std::vector<TumPose> keyframes = readTum(run / "trajectory.tum");
+  ASSERT_GT(keyframes.size(), static_cast<std::size_t>(kWindowKeyframes));
+  const std::int64_t judged_until = keyframes[keyframes.size() - kWindowKeyframes].stamp_ns;
+
+  const std::vector<std::int64_t> fixes = readFixStamps(data / (kGnss + ".csv"));
+  const std::set<std::int64_t> outliers = readOutlierStamps(data / "gnss_outliers.csv", kGnss);
+  const std::set<std::int64_t> culled = culledGnssStamps(chi2_log_, kGnss);
+  const std::set<std::int64_t> dropped = droppedFixStamps(chi2_log_);
+  ASSERT_FALSE(fixes.empty());
+  const std::set<std::int64_t> fix_set(fixes.begin(), fixes.end());
+  for (std::int64_t t : outliers) EXPECT_TRUE(fix_set.count(t)) << "outlier not a fix: " << t;
+  for (std::int64_t t : culled) EXPECT_TRUE(fix_set.count(t)) << "culled stamp not a fix: " << t;
+
+  int judged_outliers = 0, rejected_outliers = 0, judged_clean = 0, culled_clean = 0;
+  std::vector<std::int64_t> missed;
+  for (std::int64_t t : fixes) {
+    if (t <= *first_gnss_window || t >= judged_until || dropped.count(t)) continue;
+    const bool is_outlier = outliers.count(t) > 0;
+    const bool is_culled = culled.count(t) > 0;
+    if (is_outlier) {
+      ++judged_outliers;
+      if (is_culled) {
+        ++rejected_outliers;
+      } else {
+        missed.push_back(t);
+      }
+    } else {
+      ++judged_clean;
+      if (is_culled) ++culled_clean;
+    }
+  }
+  std::cout << "[ elastic  ] chi2, 400 s at 5 % outliers: judged fixes in (" << std::fixed
+            << nsToSeconds(*first_gnss_window) << ", " << nsToSeconds(judged_until)
+            << ") s: multipath " << rejected_outliers << " of " << judged_outliers
+            << " culled; clean " << culled_clean << " of " << judged_clean
+            << " culled (outlier list " << outliers.size() << ", culled lines " << culled.size()
+            << ", dropped " << dropped.size() << ")\n";
+  for (std::int64_t t : missed) {
+    std::cout << "[ elastic  ] missed outlier at " << nsToSeconds(t) << " s\n";
+  }
+
+  // Enough outliers for 95 % to mean something (measured 17 judged, 17 culled; clean 2 of 327).
+  ASSERT_GE(judged_outliers, 10);
+  ASSERT_GT(judged_clean, 200);
+  EXPECT_GE(rejected_outliers, 0.95 * judged_outliers);
+  EXPECT_LE(culled_clean, 0.02 * judged_clean);
+}
+
+// Measured: keep_all ATE 0.90 m against chi2's 0.10 m (8.6x); asserted > 4x.
+TEST_F(MultipathOutliers, KeepAllKeepsEveryFixAndIsClearlyLessAccurate) {
+  ASSERT_EQ(chi2_status_, 0) << chi2_log_;
+  ASSERT_EQ(keep_all_status_, 0) << keep_all_log_;
+  EXPECT_EQ(countCulledLines(keep_all_log_), 0U) << keep_all_log_;
+  // Nor does the graph lose a GNSS factor in any window's policy step.
+  for (const auto& row : readTopology(root_ / "keep_all" / "topology.csv")) {
+    EXPECT_EQ(row.at("G_before"), row.at("G_after")) << "window " << row.at("window");
+  }
+  // The same data saw culling under chi2 (else the comparison says nothing).
+  EXPECT_GT(culledGnssStamps(chi2_log_, kGnss).size(), 10U);
+
+  const double ate_chi2 = summaryValue(root_ / "chi2", "ate_m");
+  const double ate_keep_all = summaryValue(root_ / "keep_all", "ate_m");
+  ASSERT_TRUE(std::isfinite(ate_chi2) && std::isfinite(ate_keep_all));
+  std::cout << "[ elastic  ] ATE chi2 " << ate_chi2 << " m, keep_all " << ate_keep_all
+            << " m, ratio " << ate_keep_all / ate_chi2 << "\n";
+  EXPECT_LT(ate_chi2, 0.5);  // measured 0.10 m
+  EXPECT_GT(ate_keep_all, 4.0 * ate_chi2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A 60 s GNSS outage in the middle of a 400 s run (the suite's 450–480 s outage lies past the
+// end), bridged by IMU dead reckoning. Measured: ATE 0.27 m over the run; the online error grows
+// to 3.13 m at the end of the outage, and the first window with GNSS again corrects it in one
+// step of 3.17 m (the online error 5–15 s after: 0.07 m or less).
+class GnssOutage : public ::testing::Test {
+ protected:
+  static constexpr double kOutageStart = 200.0, kOutageEnd = 260.0, kDuration = 400.0;
+
+  static void SetUpTestSuite() {
+    root_ = scratchRoot("outage");
+    const std::string sets =
+        " --set source.duration_s=400 --set 'source.gnss.outages=[[200, 260]]'";
+    run_status_ =
+        runVilog("run " + kConfig + sets + " --out " + (root_ / "run").string(), &run_log_);
+    sim_status_ =
+        runVilog("sim " + kConfig + sets + " --out " + (root_ / "data").string(), &sim_log_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // Stamp of the data's start (the first ground-truth sample): the outage is relative to it.
+  static std::int64_t startNs(const std::vector<TumPose>& truth) { return truth.front().stamp_ns; }
+  static std::int64_t relative(std::int64_t start, double seconds) {
+    return start + static_cast<std::int64_t>(std::llround(seconds * 1e9));
+  }
+  // GNSS returns with the first fix after the outage's start (none if there is no such fix).
+  static std::optional<std::int64_t> returnStamp(std::int64_t start) {
+    for (std::int64_t t : readFixStamps(root_ / "data" / (kGnss + ".csv"))) {
+      if (t > relative(start, kOutageStart)) return t;
+    }
+    return std::nullopt;
+  }
+
+  static fs::path root_;
+  static std::string run_log_, sim_log_;
+  static int run_status_, sim_status_;
+};
+
+fs::path GnssOutage::root_;
+std::string GnssOutage::run_log_, GnssOutage::sim_log_;
+int GnssOutage::run_status_ = -1, GnssOutage::sim_status_ = -1;
+
+TEST_F(GnssOutage, RunCompletesWithFinitePosesAndBoundedError) {
+  ASSERT_EQ(run_status_, 0) << run_log_;
+  ASSERT_EQ(sim_status_, 0) << sim_log_;
+  const std::vector<TumPose> truth = readTum(root_ / "data" / "groundtruth.tum");
+  ASSERT_FALSE(truth.empty());
+  const std::int64_t start = startNs(truth);
+
+  // The outage is in the data: no fix inside it, fixes on both sides.
+  const std::vector<std::int64_t> fixes = readFixStamps(root_ / "data" / (kGnss + ".csv"));
+  int before = 0, inside = 0, after = 0;
+  for (std::int64_t t : fixes) {
+    if (t < relative(start, kOutageStart)) {
+      ++before;
+    } else if (t <= relative(start, kOutageEnd)) {
+      ++inside;
+    } else {
+      ++after;
+    }
+  }
+  EXPECT_EQ(inside, 0);
+  ASSERT_GT(before, 100);
+  ASSERT_GT(after, 100);
+
+  for (const char* file : {"trajectory.tum", "trajectory_realtime.tum"}) {
+    const std::vector<TumPose> poses = readTum(root_ / "run" / file);
+    ASSERT_GT(poses.size(), 500U) << file;
+    for (const TumPose& pose : poses) {
+      for (double v : pose.values) ASSERT_TRUE(std::isfinite(v)) << file << " at " << pose.stamp_ns;
+    }
+    // The estimate reaches the end of the data (the run did not stop in the outage).
+    EXPECT_GE(poses.back().stamp_ns, relative(start, kDuration - 1.0)) << file;
+  }
+
+  const std::optional<std::int64_t> t_return = returnStamp(start);
+  ASSERT_TRUE(t_return);
+  const std::vector<TumPose> online = readTum(root_ / "run" / "trajectory_realtime.tum");
+  double drift = 0.0, drift_at = 0.0;  // online error at the last pose before GNSS returns
+  double worst = 0.0;                  // online error over the whole outage
+  for (const TumPose& pose : online) {
+    if (pose.stamp_ns < relative(start, kOutageStart) || pose.stamp_ns >= *t_return) continue;
+    const double e = positionError(truth, pose);
+    ASSERT_TRUE(std::isfinite(e)) << pose.stamp_ns;
+    worst = std::max(worst, e);
+    drift = e;
+    drift_at = nsToSeconds(pose.stamp_ns - start);
+  }
+  const double ate = summaryValue(root_ / "run", "ate_m");
+  std::cout << "[ elastic  ] 60 s outage: ATE " << ate << " m over 400 s; online error at "
+            << drift_at << " s (end of the IMU-only stretch) " << drift << " m, worst " << worst
+            << " m\n";
+  EXPECT_LT(ate, 1.0);     // measured 0.27 m
+  EXPECT_LT(worst, 10.0);  // measured 3.13 m: IMU-only drift over 60 s of driving
+}
+
+TEST_F(GnssOutage, NoJumpLargerThanTheErrorWhenGnssReturns) {
+  ASSERT_EQ(run_status_, 0) << run_log_;
+  ASSERT_EQ(sim_status_, 0) << sim_log_;
+  const std::vector<TumPose> truth = readTum(root_ / "data" / "groundtruth.tum");
+  const std::vector<TumPose> online = readTum(root_ / "run" / "trajectory_realtime.tum");
+  ASSERT_FALSE(truth.empty());
+  ASSERT_GT(online.size(), 2U);
+  const std::int64_t start = startNs(truth);
+
+  const std::optional<std::int64_t> t_return = returnStamp(start);
+  ASSERT_TRUE(t_return);
+  ASSERT_GE(*t_return, relative(start, kOutageEnd));
+
+  // The online error at the last window before the return fix.
+  std::optional<double> error_before;
+  for (const TumPose& pose : online) {
+    if (pose.stamp_ns < *t_return) error_before = positionError(truth, pose);
+  }
+  ASSERT_TRUE(error_before && std::isfinite(*error_before));
+
+  // The accuracy the estimate has with GNSS: the worst online error over the 60 s before the
+  // outage. After the return the estimate sits anywhere within that of the truth, so a full
+  // correction is a step of up to error_before + aided (measured 0.11 m): without this
+  // allowance a perfect one-window correction would fail by the noise of the new estimate
+  // (measured step 3.169 m against error_before 3.133 m). A step beyond it is an overshoot.
+  double aided = 0.0;
+  for (const TumPose& pose : online) {
+    if (pose.stamp_ns >= relative(start, kOutageStart - 60.0) &&
+        pose.stamp_ns < relative(start, kOutageStart)) {
+      aided = std::max(aided, positionError(truth, pose));
+    }
+  }
+  ASSERT_GT(aided, 0.0);
+
+  // Largest change of consecutive online positions from the return to 15 s later, less the
+  // motion of the truth over the same interval.
+  double largest_step = 0.0, largest_at = 0.0;
+  double error_after = 0.0;  // worst online error 5–15 s after the return
+  for (std::size_t i = 1; i < online.size(); ++i) {
+    const TumPose& a = online[i - 1];
+    const TumPose& b = online[i];
+    if (b.stamp_ns < *t_return || b.stamp_ns > *t_return + 15'000'000'000LL) continue;
+    const std::optional<Eigen::Vector3d> g_a = truthAt(truth, a.stamp_ns);
+    const std::optional<Eigen::Vector3d> g_b = truthAt(truth, b.stamp_ns);
+    ASSERT_TRUE(g_a && g_b);
+    const double step = ((b.p_w_b - a.p_w_b) - (*g_b - *g_a)).norm();
+    if (step > largest_step) {
+      largest_step = step;
+      largest_at = nsToSeconds(b.stamp_ns - start);
+    }
+    if (b.stamp_ns >= *t_return + 5'000'000'000LL) {
+      error_after = std::max(error_after, (b.p_w_b - *g_b).norm());
+    }
+  }
+  std::cout << "[ elastic  ] GNSS returns at " << nsToSeconds(*t_return - start)
+            << " s: online error before " << *error_before << " m, largest step " << largest_step
+            << " m at " << largest_at << " s, GNSS-aided error " << aided
+            << " m, worst error 5-15 s after " << error_after << " m\n";
+  EXPECT_LE(largest_step, *error_before + aided);
+  // And the correction lands: back to the GNSS-aided accuracy within 5 s.
+  EXPECT_LE(error_after, aided);
+}
+
+}  // namespace
