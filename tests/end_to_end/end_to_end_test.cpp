@@ -97,18 +97,21 @@ TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
   EXPECT_EQ(trajectory.find("e+"), std::string::npos) << "stamps in exponent notation";
 }
 
-// A regression bound on what this estimator reaches today on 150 s (measured 0.4–0.9 m; the
-// issue's goal of 0.10 m over 1200 s is the `long` test): GNSS must be aligned and in use.
+// The accuracy goal (ATE <= 0.10 m, ARE <= 0.3 deg on 1200 s: the `long` test) already
+// on the shortened 150 s run (measured ATE 0.028 m, unaligned 0.031 m, ARE 0.34 deg: the ARE
+// of 150 s, mostly the 30 s static start and one turn, is less well aligned than 1200 s).
+// GNSS must be aligned and in use.
 TEST_F(UrbanIgEndToEnd, GnssAidedAccuracyIsBounded) {
   ASSERT_EQ(live_status_, 0) << live_output_;
   const YAML::Node summary = YAML::LoadFile((root_ / "live" / "summary.json").string());
   ASSERT_TRUE(summary["ate_m"].IsScalar()) << readFile(root_ / "live" / "summary.json");
   const double ate = summary["ate_m"].as<double>();
   const double ate_noalign = summary["ate_m_noalign"].as<double>();
-  EXPECT_LT(ate, 2.0);
+  EXPECT_LT(ate, 0.10);
+  EXPECT_LT(summary["are_deg"].as<double>(), 1.0);
   // The estimate is in the ENU frame of the origin: unaligned it is nearly as good (without
   // GNSS, dead reckoning over 150 s is off by hundreds of metres).
-  EXPECT_LT(ate_noalign, 3.0);
+  EXPECT_LT(ate_noalign, 0.10);
   EXPECT_TRUE(summary["topology_counts"]["IG"].IsDefined()) << "GNSS never active";
 }
 
