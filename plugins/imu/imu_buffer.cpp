@@ -62,6 +62,16 @@ std::optional<Preintegration> ImuBuffer::preintegrate(Timestamp t0, Timestamp t1
   return pre;
 }
 
+void ImuBuffer::integrateBefore(Timestamp t, Preintegration& pre, ImuSample& last) const {
+  auto it = std::upper_bound(samples_.begin(), samples_.end(), last.stamp,
+                             [](Timestamp s, const ImuSample& r) { return s < r.stamp; });
+  for (; it != samples_.end() && it->stamp < t; ++it) {
+    pre.integrate(toSeconds(it->stamp - last.stamp), last.gyro_b, last.accel_b, it->gyro_b,
+                  it->accel_b);
+    last = *it;
+  }
+}
+
 void ImuBuffer::dropBefore(Timestamp t) {
   while (samples_.size() >= 2 && samples_[1].stamp <= t) samples_.pop_front();
 }

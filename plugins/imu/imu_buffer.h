@@ -43,6 +43,14 @@ class ImuBuffer {
                                              const Eigen::Vector3d& bias_gyro,
                                              bool with_covariance = true) const;
 
+  /// Continues a pre-integration along the readings: integrates, into `pre`, the interval from
+  /// `last` to each reading strictly after last.stamp and strictly before `t`, and leaves
+  /// `last` at the newest reading integrated. Starting from an empty `pre` and last = at(t0),
+  /// then adding the interval from `last` to at(t1), integrates exactly the intervals
+  /// preintegrate(t0, t1) integrates, in the same order (the same numbers, bit for bit): an
+  /// integration can so be extended as readings arrive instead of being redone from t0.
+  void integrateBefore(Timestamp t, Preintegration& pre, ImuSample& last) const;
+
   /// Drops the readings no longer needed for times at or after t (keeps the last one at or
   /// before t).
   void dropBefore(Timestamp t);

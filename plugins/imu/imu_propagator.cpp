@@ -64,10 +64,39 @@ bool ImuPropagator::navStateAt(Timestamp t, NavSample& out) const {
   NavState s0;
   if (!initial_ || !anchorFor(t, t0, s0)) return false;
   const auto reading = buffer_.at(t);
-  if (!reading) return false;
+  if (!reading || !buffer_.covers(t0, t)) return false;
   // Deltas only: propagation needs no covariance (the kernel may ask at every reading).
-  const auto pre = buffer_.preintegrate(t0, t, noise_, s0.bias_accel, s0.bias_gyro, false);
-  if (!pre) return false;
+  bool reusable = cache_ && cache_->t0 == t0 && cache_->bias_accel == s0.bias_accel &&
+                  cache_->bias_gyro == s0.bias_gyro;
+  if (reusable) {
+    // The buffer still holds the reading the integration stopped at (not replaced under it).
+    const auto held = buffer_.at(cache_->last.stamp);
+    reusable = held && held->gyro_b == cache_->last.gyro_b && held->accel_b == cache_->last.accel_b;
+  }
+  std::optional<Preintegration> fresh;
+  const Preintegration* pre = nullptr;
+  if (reusable && t < cache_->last.stamp) {
+    // Earlier than the integration kept (a late measurement): integrate afresh, keep the cache.
+    fresh = buffer_.preintegrate(t0, t, noise_, s0.bias_accel, s0.bias_gyro, false);
+    if (!fresh) return false;
+    pre = &*fresh;
+  } else {
+    if (!reusable) {
+      const auto first = buffer_.at(t0);
+      if (!first) return false;
+      cache_ = PropagationCache{t0, s0.bias_accel, s0.bias_gyro, *first,
+                                Preintegration(noise_, s0.bias_accel, s0.bias_gyro, false)};
+    }
+    buffer_.integrateBefore(t, cache_->pre, cache_->last);
+    pre = &cache_->pre;
+    if (t > cache_->last.stamp) {
+      // The last interval, up to the reading at t, on a copy: the next call may go further.
+      fresh = cache_->pre;
+      fresh->integrate(toSeconds(t - cache_->last.stamp), cache_->last.gyro_b,
+                       cache_->last.accel_b, reading->gyro_b, reading->accel_b);
+      pre = &*fresh;
+    }
+  }
   const NavState s = pre->predict(s0);
   out.stamp = t;
   out.T_w_b = Pose(s.p_w_b, s.q_w_b);

@@ -16,6 +16,17 @@ namespace vilog::imu {
 /// before the requested time at that keyframe's CURRENT estimate in the state registry
 /// (pose, velocity, biases); before any keyframe, from the initial state. Shared between the
 /// plugin and the service registry, so it stays valid as long as either holds it.
+///
+/// navStateAt() is asked often (the kernel's keyframe schedule every few IMU readings, the GNSS
+/// plugin at every fix, the outputs), mostly at increasing times from the same anchor: the
+/// pre-integration from the anchor is kept and extended along the readings instead of being
+/// redone from the anchor at every call (ImuBuffer::integrateBefore: the same numbers as a
+/// fresh integration, bit for bit). It is reused while the anchor's stamp and biases are
+/// unchanged (the deltas depend on nothing else; the anchor's pose and velocity are applied
+/// afresh at every call), and rebuilt otherwise. The buffer's readings are only appended or
+/// dropped from the front, so what was integrated stays valid (a buffer whose readings were
+/// replaced is noticed: the reading the integration stopped at must still be there, unchanged).
+/// The cache makes navStateAt() a mutating call: the propagator is not thread-safe.
 class ImuPropagator final : public ImuPropagation {
  public:
   ImuPropagator() = default;
@@ -57,6 +68,17 @@ class ImuPropagator final : public ImuPropagation {
   Timestamp initial_stamp_ = 0;
   ImuBuffer buffer_;
   std::vector<KeyframeInfo> keyframes_;
+
+  // The deltas-only pre-integration of navStateAt() from an anchor, up to the newest reading
+  // strictly before the last time asked (see the class comment).
+  struct PropagationCache {
+    Timestamp t0 = 0;
+    Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();
+    Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();
+    ImuSample last;  // the newest reading integrated (at t0 when none yet)
+    Preintegration pre;
+  };
+  mutable std::optional<PropagationCache> cache_;
 };
 
 }  // namespace vilog::imu

@@ -8,7 +8,7 @@ target_link_libraries(vilog_imu_testlib PUBLIC vilog_sdk yaml-cpp Eigen3::Eigen 
 
 vilog_add_test(test_imu
   SOURCES preintegration_test.cpp imu_factor_test.cpp euroc_test.cpp imu_plugin_test.cpp
-          zero_velocity_test.cpp
+          zero_velocity_test.cpp imu_propagator_test.cpp
   LIBRARIES vilog_imu_testlib vilog_conformance)
 
 # Google Benchmark of the pre-integration (not a ctest): build target imu_benchmark.
