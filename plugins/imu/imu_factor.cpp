@@ -86,43 +86,46 @@ bool ImuFactor::evaluate(const double* const* parameters, double* residuals,
   if (jacobians == nullptr) return true;
 
   const Mat3 Jr_inv = so3::rightJacobianInverse(r_theta);
-  const Mat3 I = Mat3::Identity();
+  // S · J block by block: each tangent Jacobian J has a few non-zero 3 × 3 blocks (rows of the
+  // residual blocks θ, v, p, b_a, b_g), so S · J = Σ S.col-block(row of the block) · block.
+  const auto S = [&](int row) { return sqrt_information_.middleCols<3>(row); };
   if (jacobians[0] != nullptr) {  // pose i: [δp, δθ]
-    Mat15x6 J = Mat15x6::Zero();
-    J.block<3, 3>(0, 3) = -Jr_inv * R_j_t;
-    J.block<3, 3>(3, 3) = R_i_t * so3::hat(u_v);
-    J.block<3, 3>(6, 0) = -R_i_t;
-    J.block<3, 3>(6, 3) = R_i_t * so3::hat(u_p);
-    poseJacobian(sqrt_information_ * J, pose_i, jacobians[0]);
+    Mat15x6 SJ;
+    SJ.leftCols<3>().noalias() = S(6).lazyProduct(-R_i_t);
+    SJ.rightCols<3>().noalias() = S(0).lazyProduct(-Jr_inv * R_j_t);
+    SJ.rightCols<3>().noalias() += S(3).lazyProduct(R_i_t * so3::hat(u_v));
+    SJ.rightCols<3>().noalias() += S(6).lazyProduct(R_i_t * so3::hat(u_p));
+    poseJacobian(SJ, pose_i, jacobians[0]);
   }
   if (jacobians[1] != nullptr) {  // speed_bias i: [v, b_a, b_g]
-    Mat15x9 J = Mat15x9::Zero();
-    J.block<3, 3>(0, 6) = -Jr_inv * E.toRotationMatrix().transpose() * so3::rightJacobian(c) *
-                          pre_.dqDbg();
-    J.block<3, 3>(3, 0) = -R_i_t;
-    J.block<3, 3>(3, 3) = -pre_.dvDba();
-    J.block<3, 3>(3, 6) = -pre_.dvDbg();
-    J.block<3, 3>(6, 0) = -R_i_t * T;
-    J.block<3, 3>(6, 3) = -pre_.dpDba();
-    J.block<3, 3>(6, 6) = -pre_.dpDbg();
-    J.block<3, 3>(9, 3) = -I;
-    J.block<3, 3>(12, 6) = -I;
+    Mat15x9 SJ;
+    const Mat3 J_t_bg = -Jr_inv * E.toRotationMatrix().transpose() * so3::rightJacobian(c) *
+                        pre_.dqDbg();
+    SJ.middleCols<3>(0).noalias() = S(3).lazyProduct(-R_i_t);
+    SJ.middleCols<3>(0).noalias() += S(6).lazyProduct(-R_i_t * T);
+    SJ.middleCols<3>(3).noalias() = S(3).lazyProduct(-pre_.dvDba());
+    SJ.middleCols<3>(3).noalias() += S(6).lazyProduct(-pre_.dpDba());
+    SJ.middleCols<3>(3) -= S(9);
+    SJ.middleCols<3>(6).noalias() = S(0).lazyProduct(J_t_bg);
+    SJ.middleCols<3>(6).noalias() += S(3).lazyProduct(-pre_.dvDbg());
+    SJ.middleCols<3>(6).noalias() += S(6).lazyProduct(-pre_.dpDbg());
+    SJ.middleCols<3>(6) -= S(12);
     RowMajor15x9 out(jacobians[1]);
-    out = sqrt_information_ * J;
+    out = SJ;
   }
   if (jacobians[2] != nullptr) {  // pose j
-    Mat15x6 J = Mat15x6::Zero();
-    J.block<3, 3>(0, 3) = Jr_inv * R_j_t;
-    J.block<3, 3>(6, 0) = R_i_t;
-    poseJacobian(sqrt_information_ * J, pose_j, jacobians[2]);
+    Mat15x6 SJ;
+    SJ.leftCols<3>().noalias() = S(6).lazyProduct(R_i_t);
+    SJ.rightCols<3>().noalias() = S(0).lazyProduct(Jr_inv * R_j_t);
+    poseJacobian(SJ, pose_j, jacobians[2]);
   }
   if (jacobians[3] != nullptr) {  // speed_bias j
-    Mat15x9 J = Mat15x9::Zero();
-    J.block<3, 3>(3, 0) = R_i_t;
-    J.block<3, 3>(9, 3) = I;
-    J.block<3, 3>(12, 6) = I;
+    Mat15x9 SJ;
+    SJ.middleCols<3>(0).noalias() = S(3).lazyProduct(R_i_t);
+    SJ.middleCols<3>(3) = S(9);
+    SJ.middleCols<3>(6) = S(12);
     RowMajor15x9 out(jacobians[3]);
-    out = sqrt_information_ * J;
+    out = SJ;
   }
   return true;
 }

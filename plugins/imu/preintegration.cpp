@@ -77,21 +77,12 @@ void Preintegration::propagate(const Interval& in) {
   const Matrix3d da_dba = -0.5 * (R_k + R_k1);
   const Matrix3d da_dbg = 0.5 * R_k1 * a1_hat * Jr * dt;
 
-  // F = I except in the rows of δθ, δv, δp (3 × 3 blocks below); F·M is applied block-row
-  // by block-row instead of as a dense 15 × 15 product.
+  // F = I except in the rows of δθ, δv, δp (3 × 3 blocks below; F_pv = I dt): F is applied
+  // block by block, never as a dense 15 × 15 product.
   const Matrix3d F_tt = dR_t, F_tg = -Jr * dt;
   const Matrix3d F_vt = da_dtheta * dt, F_va = da_dba * dt, F_vg = da_dbg * dt;
-  const Matrix3d F_pt = da_dtheta * half_dt2, F_pv = Matrix3d::Identity() * dt;
+  const Matrix3d F_pt = da_dtheta * half_dt2;
   const Matrix3d F_pa = da_dba * half_dt2, F_pg = da_dbg * half_dt2;
-  auto applyF = [&](const Eigen::Matrix<double, 15, 15>& M) {
-    Eigen::Matrix<double, 15, 15> out = M;
-    out.middleRows<3>(kTheta) = F_tt * M.middleRows<3>(kTheta) + F_tg * M.middleRows<3>(kBg);
-    out.middleRows<3>(kVel) += F_vt * M.middleRows<3>(kTheta) + F_va * M.middleRows<3>(kBa) +
-                               F_vg * M.middleRows<3>(kBg);
-    out.middleRows<3>(kPos) += F_pt * M.middleRows<3>(kTheta) + F_pv * M.middleRows<3>(kVel) +
-                               F_pa * M.middleRows<3>(kBa) + F_pg * M.middleRows<3>(kBg);
-    return out;
-  };
 
   // The mid-point average of the gyro (and of the rotated specific force) over the interval
   // is taken as one white-noise sample of variance σ²/Δt: summed over the intervals this gives
@@ -105,13 +96,57 @@ void Preintegration::propagate(const Interval& in) {
   Eigen::Matrix<double, 9, 3> Gg, Ga;  // rows δθ, δv, δp of the gyro and accel noise columns
   Gg << Jr * dt, da_dng * dt, da_dng * half_dt2;
   Ga << Matrix3d::Zero(), da_dna * dt, da_dna * half_dt2;
-  const Eigen::Matrix<double, 15, 15> FP = applyF(covariance_);
-  covariance_ = applyF(FP.transpose());  // F P Fᵀ = (F (F P)ᵀ)ᵀ, symmetric
-  covariance_.topLeftCorner<9, 9>() += qg * Gg * Gg.transpose() + qa * Ga * Ga.transpose();
+
+  // Covariance P' = F P Fᵀ + G Q Gᵀ. F leaves the bias rows alone, so with A the rows δθ, δv,
+  // δp of F P (9 × 15): P'[0:9, 9:15] = A[:, 9:15], the bias block keeps P's (plus the random
+  // walk), and P'[0:9, 0:9] = A F[0:9, :]ᵀ, computed by column blocks.
+  const Eigen::Matrix<double, 15, 15>& P = covariance_;
+  Eigen::Matrix<double, 9, 15> A;
+  A.middleRows<3>(kTheta).noalias() = F_tt * P.middleRows<3>(kTheta);
+  A.middleRows<3>(kTheta).noalias() += F_tg * P.middleRows<3>(kBg);
+  A.middleRows<3>(kVel) = P.middleRows<3>(kVel);
+  A.middleRows<3>(kVel).noalias() += F_vt * P.middleRows<3>(kTheta);
+  A.middleRows<3>(kVel).noalias() += F_va * P.middleRows<3>(kBa);
+  A.middleRows<3>(kVel).noalias() += F_vg * P.middleRows<3>(kBg);
+  A.middleRows<3>(kPos) = P.middleRows<3>(kPos) + dt * P.middleRows<3>(kVel);
+  A.middleRows<3>(kPos).noalias() += F_pt * P.middleRows<3>(kTheta);
+  A.middleRows<3>(kPos).noalias() += F_pa * P.middleRows<3>(kBa);
+  A.middleRows<3>(kPos).noalias() += F_pg * P.middleRows<3>(kBg);
+  Eigen::Matrix<double, 9, 9> B;
+  B.middleCols<3>(kTheta).noalias() = A.middleCols<3>(kTheta) * F_tt.transpose();
+  B.middleCols<3>(kTheta).noalias() += A.middleCols<3>(kBg) * F_tg.transpose();
+  B.middleCols<3>(kVel) = A.middleCols<3>(kVel);
+  B.middleCols<3>(kVel).noalias() += A.middleCols<3>(kTheta) * F_vt.transpose();
+  B.middleCols<3>(kVel).noalias() += A.middleCols<3>(kBa) * F_va.transpose();
+  B.middleCols<3>(kVel).noalias() += A.middleCols<3>(kBg) * F_vg.transpose();
+  B.middleCols<3>(kPos) = A.middleCols<3>(kPos) + dt * A.middleCols<3>(kVel);
+  B.middleCols<3>(kPos).noalias() += A.middleCols<3>(kTheta) * F_pt.transpose();
+  B.middleCols<3>(kPos).noalias() += A.middleCols<3>(kBa) * F_pa.transpose();
+  B.middleCols<3>(kPos).noalias() += A.middleCols<3>(kBg) * F_pg.transpose();
+  B.noalias() += qg * Gg * Gg.transpose();
+  B.noalias() += qa * Ga * Ga.transpose();
+  covariance_.topLeftCorner<9, 9>() = 0.5 * (B + B.transpose());  // symmetric to rounding
+  covariance_.topRightCorner<9, 6>() = A.rightCols<6>();
+  covariance_.bottomLeftCorner<6, 9>() = A.rightCols<6>().transpose();
   covariance_.block<3, 3>(kBa, kBa).diagonal().array() += qba;
   covariance_.block<3, 3>(kBg, kBg).diagonal().array() += qbg;
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
-  jacobian_ = applyF(jacobian_);
+
+  // Jacobian J' = F J. The bias rows of J stay [0 I] (F leaves them alone, J starts at I), so
+  // F's bias columns just add F's own blocks into the bias columns of J.
+  Eigen::Matrix<double, 3, 15> J_t, J_v, J_p;
+  J_t.noalias() = F_tt * jacobian_.middleRows<3>(kTheta);
+  J_t.middleCols<3>(kBg) += F_tg;
+  J_v = jacobian_.middleRows<3>(kVel);
+  J_v.noalias() += F_vt * jacobian_.middleRows<3>(kTheta);
+  J_v.middleCols<3>(kBa) += F_va;
+  J_v.middleCols<3>(kBg) += F_vg;
+  J_p = jacobian_.middleRows<3>(kPos) + dt * jacobian_.middleRows<3>(kVel);
+  J_p.noalias() += F_pt * jacobian_.middleRows<3>(kTheta);
+  J_p.middleCols<3>(kBa) += F_pa;
+  J_p.middleCols<3>(kBg) += F_pg;
+  jacobian_.middleRows<3>(kTheta) = J_t;
+  jacobian_.middleRows<3>(kVel) = J_v;
+  jacobian_.middleRows<3>(kPos) = J_p;
 
   dp_ += dv_ * dt + a_mid * half_dt2;
   dv_ += a_mid * dt;
