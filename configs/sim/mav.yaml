@@ -19,9 +19,7 @@ source:
     gnss0: { lever_arm: [0.0, -0.07, -0.365] }
   lidar: { beams: 16, columns: 1024 }
   gnss: { rate_hz: 1.0, phase_s: 0.37 }
-# N1 = N2 = 10: with DESIGN's [4, 6] the window is not yet on the GNSS fixes when the policy
-# judges them after a drift, and chi2 culls them (measured: docs/benchmarks.md).
-estimator: { window: 20, lm_iterations: [10, 10], marginalize: true }
+estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
 policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
 sensors:
   imu0: { plugin: imu, topic: /imu, rate_hz: 200 }            # rate_hz also read by the sim

@@ -30,9 +30,7 @@ source:
   camera: { pixel_noise_px: 0.7, darkness: [[820.0, 835.0]] }
   lidar: { beams: 16, columns: 1024 }
   gnss: { rate_hz: 1.0, phase_s: 0.37, outlier_rate: 0.01, outages: [[450.0, 480.0]] }
-# N1 = N2 = 10: with DESIGN's [4, 6] the window is not yet on the GNSS fixes when the policy
-# judges them after a drift, and chi2 culls them (measured: docs/benchmarks.md).
-estimator: { window: 20, lm_iterations: [10, 10], marginalize: true }
+estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
 policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
 sensors:
   imu0:

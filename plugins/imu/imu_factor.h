@@ -48,18 +48,22 @@ class ImuFactor final : public Factor {
 ///   r_p = p − p̄, r_θ = Log(R R̄ᵀ) (world-frame rotation error: x, y ≈ the tilt, z the yaw),
 ///   r_v = v − v̄, r_ba = b_a − b̄_a, r_bg = b_g − b̄_g,
 /// each divided by its standard deviation (a loose one on the tilt, which gravity makes
-/// observable; loose ones on position and yaw: nothing observes them before GNSS, so the prior
-/// only fixes the gauge, and a tight one would make the marginalisation prior overconfident in
-/// the dead-reckoned frame, so that the first GNSS fixes after the heading alignment looked
-/// inconsistent and were all culled).
+/// observable). On position and yaw nothing observes them before GNSS: the prior fixes the
+/// gauge of the odometry frame (its yaw is 0 by the static initialisation's convention, not
+/// the true heading), and the heading alignment re-expresses it with the rest of the
+/// marginalisation prior. Not too loose (10 m, 10°): a gauge held at 100 m / 180° leaves the
+/// window's normal equations so ill-conditioned (1e-4 against 1e10) that undamped LM steps
+/// moved the whole static start by metres (measured with an initial radius of 1e9). Not too
+/// tight either: over-confidence in the dead-reckoned frame once made the first GNSS fixes
+/// after the alignment look inconsistent (then the dead reckoning drifted by metres).
 /// Blocks nav/k/pose, nav/k/speed_bias.
 class ImuPriorFactor final : public Factor {
  public:
   /// Standard deviations of the prior, each > 0.
   struct Sigmas {
-    double position_m = 100.0;
+    double position_m = 10.0;
     double roll_pitch_rad = 0.0872664625997165;  // 5°
-    double yaw_rad = 3.14159265358979;           // 180°
+    double yaw_rad = 0.174532925199433;          // 10°
     double velocity_mps = 0.1;
     double bias_accel = 0.05;
     double bias_gyro = 0.002;

@@ -173,6 +173,46 @@ TEST(TransformWorld, EveryFactorCostIsUnchangedByYawAndTranslation) {
   }
 }
 
+// A plugin's prior on a keyframe (like the IMU's initial prior) is anchored in the old frame,
+// and the kernel cannot re-express a plugin's factor: refused while it is in the window, done
+// once its keyframe was marginalised (then it is inside the marginalisation prior).
+class KeyframePrior final : public NumericFactor {
+ public:
+  KeyframePrior(KeyframeId k, const Pose& z) : NumericFactor('P', k, 3, {state_names::navPose(k)}, {7}), z_(z) {}
+  void residual(const std::vector<const double*>& x, Eigen::VectorXd& e) const override {
+    e = (poseOf(x[0]).p - z_.p) / 10.0;
+  }
+  Pose z_;
+};
+
+TEST(TransformWorld, RefusedWhileAPluginPriorOnAKeyframeIsInTheWindow) {
+  GraphFixture fixture(NavChain::options());
+  auto sensor = fixture.addSensor("nav", 'I');
+  KeyframeId emitted = kNoKeyframe;
+  sensor->on_emit = [&](WindowBatch& batch) {
+    for (const KeyframeInfo& k : fixture.graph->keyframes()) {
+      if (k.id <= emitted && emitted != kNoKeyframe) continue;
+      const Pose T = FakePropagation::poseAt(toSeconds(k.stamp));
+      if (k.id == 0) batch.add(std::make_shared<KeyframePrior>(0, T));
+      batch.add(std::make_shared<AbsolutePoseFactor>(k.id, T));
+      emitted = k.id;
+    }
+  };
+  const Pose T_new_old(Vec3(3.0, -2.0, 1.5), Quat(Eigen::AngleAxisd(0.7, Vec3::UnitZ())));
+  for (int k = 0; k < 2; ++k) {
+    fixture.graph->scheduleKeyframe(seconds(k));
+    fixture.graph->solveWindow();
+  }
+  const Pose before = Pose::fromArray(fixture.states.find(state_names::navPose(0)));
+  EXPECT_FALSE(fixture.graph->transformWorld(T_new_old)) << "keyframe 0's prior is in the window";
+  EXPECT_EQ((Pose::fromArray(fixture.states.find(state_names::navPose(0))).p - before.p).norm(), 0.0);
+  for (int k = 2; k < 6; ++k) {  // window 3: keyframe 0 and its prior are marginalised
+    fixture.graph->scheduleKeyframe(seconds(k));
+    fixture.graph->solveWindow();
+  }
+  EXPECT_TRUE(fixture.graph->transformWorld(T_new_old));
+}
+
 TEST(TransformWorld, WithoutRotatingThePriorTheCostWouldChange) {
   // The same transform applied to the state only (by hand) changes the prior's cost: the test
   // above is not trivially satisfied.

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
-
-#include "vilog/parameters.h"
 #include <Eigen/Eigenvalues>
 #include <spdlog/spdlog.h>
 
@@ -20,6 +19,7 @@
 #include "plugin_host/plugin_call.h"
 #include "state/problem_options.h"
 #include "state/state_registry.h"
+#include "vilog/parameters.h"
 #include "vilog/services/imu_propagation.h"
 #include "vilog/so3.h"
 #include "vilog/state_names.h"
@@ -305,8 +305,8 @@ std::shared_ptr<const MarginalizationPrior> GraphManager::prior() const {
 
 // --- the solve ---
 
-void GraphManager::runSolver(int iterations) {
-  if (iterations <= 0 || problem_->NumResidualBlocks() == 0) return;
+bool GraphManager::runSolver(int iterations) {
+  if (iterations <= 0 || problem_->NumResidualBlocks() == 0) return false;
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -335,8 +335,10 @@ void GraphManager::runSolver(int iterations) {
   // IMU factors carry ~1e6 times the information of a GNSS fix): the first steps are so small
   // that the function tolerance stops the solve far from the optimum, and the policy then
   // judges fixes against an unconverged window (urban IG 600 s: 72 clean fixes culled at 1e4,
-  // 23 at 1e6). Much larger (1e8, 1e10) lets the first steps run along the gauge directions
-  // that only the loose initial prior holds before the heading alignment (metres of jump).
+  // 23 at 1e6), or the solve creeps to the iteration cap (1e6: 44 capped windows in 200 s,
+  // 1e9: none; 1200 s run 180x -> 255x real time). Each window starts near its optimum (the
+  // previous estimate plus propagation), so near-Gauss-Newton steps are right; 1e12 lets the
+  // first steps run along the gauge of the static start (yaw 5 deg off, ARE 0.40 deg).
   solver.initial_trust_region_radius = options_.initial_trust_region_radius;
   solver.num_threads = options_.threads;
   solver.function_tolerance = options_.function_tolerance;
@@ -349,10 +351,24 @@ void GraphManager::runSolver(int iterations) {
   if (summary.termination_type == ceres::FAILURE) {
     warn("window " + std::to_string(window_index_) + ": solver failed: " + summary.message);
   }
+  return summary.termination_type == ceres::CONVERGENCE;
 }
 
-void GraphManager::cull(WindowRecord& record) {
-  if (!policy_) return;
+int GraphManager::cull(WindowRecord& record, double& largest_judged_d2) {
+  largest_judged_d2 = 0.0;
+  int removed = 0;
+  if (!policy_) {
+    for (const auto& [id, entry] : factors_.active()) {
+      const Modality m = entry.factor->modality();
+      if (m == modality::kImu || m == modality::kPrior) continue;
+      try {
+        largest_judged_d2 = std::max(largest_judged_d2, squaredWhitenedResidual(*entry.factor, states_));
+      } catch (const std::exception&) {
+        largest_judged_d2 = std::numeric_limits<double>::infinity();
+      }
+    }
+    return 0;
+  }
   std::vector<FactorResidual> input;
   input.reserve(factors_.active().size());
   for (const auto& [id, entry] : factors_.active()) {
@@ -377,7 +393,8 @@ void GraphManager::cull(WindowRecord& record) {
   } catch (const std::exception& e) {
     warn("window " + std::to_string(window_index_) + ": the policy failed, nothing culled: " +
          e.what());
-    return;
+    largest_judged_d2 = std::numeric_limits<double>::infinity();  // unknown: solve on
+    return 0;
   }
   std::map<FactorId, const FactorResidual*> judged;  // every active factor is in the input
   for (const FactorResidual& r : input) judged[r.id] = &r;
@@ -399,8 +416,14 @@ void GraphManager::cull(WindowRecord& record) {
           std::to_string(r.keyframe) + " at t = " + formatSeconds(r.stamp) + " s, D = " +
           formatParamNumber(r.d2) + ", dim " + std::to_string(r.dim) + ")");
     removeActiveFactor(id, FactorExit::kCulled);
+    ++removed;
   }
   record.degraded = decision.degraded;
+  for (const FactorResidual& r : input) {
+    if (r.modality == modality::kImu || r.modality == modality::kPrior) continue;
+    if (factors_.find(r.id) != nullptr) largest_judged_d2 = std::max(largest_judged_d2, r.d2);
+  }
+  return removed;
 }
 
 void GraphManager::countFactors(std::map<Modality, int>& counts) const {
@@ -642,13 +665,21 @@ WindowResult GraphManager::solveWindow() {
   countFactors(record.factors_before);
   // The first window after a world-frame change converges before the policy judges it.
   judged_loss_->Reset(first_stage_loss_.get(), ceres::DO_NOT_TAKE_OWNERSHIP);
-  runSolver(world_transforms_.empty()
+  const bool converged = runSolver(world_transforms_.empty()
                 ? options_.lm_iterations_first
                 : std::max(options_.lm_iterations_first, options_.lm_iterations_after_world_change));
   judged_loss_->Reset(nullptr, ceres::DO_NOT_TAKE_OWNERSHIP);
-  cull(record);
+  double largest_judged_d2 = 0.0;
+  const int culled = cull(record, largest_judged_d2);
   countFactors(record.factors_after);
-  runSolver(options_.lm_iterations_second);
+  // The second stage solves the first stage's problem minus the culled factors and without the
+  // robust loss. When nothing was culled, the first stage converged and no kept factor was in
+  // the loss's linear part (D <= δ²), that problem is the one already solved: skipped (most
+  // windows, those without a new judged factor; the result is the same to the tolerances).
+  const double delta = options_.first_stage_huber;
+  const bool same_problem =
+      culled == 0 && converged && (delta <= 0.0 || largest_judged_d2 <= delta * delta);
+  if (!same_problem) runSolver(options_.lm_iterations_second);
 
   record.oldest = keyframes_.oldest().stamp;
   record.newest_stamp = keyframes_.newest().stamp;
@@ -687,6 +718,15 @@ bool GraphManager::transformWorld(const Pose& T_new_old) {
   if ((R.col(2) - Eigen::Vector3d::UnitZ()).norm() > 1e-9) {
     warn("transformWorld: refused a rotation that is not about the vertical axis");
     return false;
+  }
+  for (const auto& [id, entry] : factors_.active()) {
+    if (entry.owner != kKernelOwner && entry.factor->modality() == modality::kPrior &&
+        entry.factor->keyframe() != kNoKeyframe) {
+      debug("transformWorld: refused while '" + entry.owner + "'s prior on keyframe " +
+            std::to_string(entry.factor->keyframe()) +
+            " is in the window (anchored in the old frame); possible once it is marginalised");
+      return false;
+    }
   }
   const Pose T(T_new_old.p, q);
   for (const KeyframeInfo& k : keyframes_.all()) {

@@ -146,8 +146,11 @@ class GraphManager final : public vilog::GraphAccess {
   void registerBlock(const std::string& name);
   void removeBlock(const std::string& name);
   void reapplyStatus();
-  void runSolver(int iterations);
-  void cull(WindowRecord& record);
+  /// Runs LM; true when Ceres stopped on a tolerance (converged), not on the iteration cap.
+  bool runSolver(int iterations);
+  /// The policy's decision applied. Returns the number of factors removed; `largest_judged_d2`
+  /// gets the largest D of the factors the policy judged and kept.
+  int cull(WindowRecord& record, double& largest_judged_d2);
   void marginalizeOldest(WindowResult& result);
   void computeObservability(WindowRecord& record);
   void countFactors(std::map<Modality, int>& counts) const;

@@ -50,7 +50,7 @@ struct GraphOptions {
   double first_stage_huber = 3.0;
   int threads = 1;
   KeyframeOptions keyframe;
-  double initial_trust_region_radius = 1e6;
+  double initial_trust_region_radius = 1e9;
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;

@@ -43,7 +43,11 @@ class VILOG_API GraphAccess {
   /// Jacobian rotated with them, so nothing jumps and nothing is re-initialised. For the GNSS
   /// plugin's one-time heading alignment (the IMU's gravity-aligned frame has an unobservable
   /// yaw until the platform moves). Only yaw rotations and translations keep gravity along z:
-  /// anything else is refused (false).
+  /// anything else is refused (false). Refused too while a plugin's prior (modality 'P') on a
+  /// keyframe is in the window (the IMU's initial prior): it is anchored in the old frame and
+  /// the kernel cannot re-express a plugin's factor; once that keyframe is marginalised the
+  /// prior is part of the marginalisation prior, which is re-expressed. Priors on no keyframe
+  /// (calibration, e.g. a lever arm in the body frame) do not depend on the world frame.
   virtual bool transformWorld(const Pose& T_new_old) = 0;
 };
 
