@@ -22,3 +22,7 @@ set_tests_properties(long.mav_ig_150s PROPERTIES LABELS long TIMEOUT 3600)
 vilog_add_test(test_elastic SOURCES elastic_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_elastic vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                  vilog_plugin_chi2 vilog_plugin_keep_all)
+
+# The I topology from the static start (its drift with the zero-velocity/zero-rotation updates).
+vilog_add_test(test_imu_only SOURCES imu_only_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_chi2)

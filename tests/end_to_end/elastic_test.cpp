@@ -25,103 +25,13 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "run_util.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-// Runs the built `vilog` with `args`; stdout and stderr (the log) go to `output`.
-// Returns the exit code, or -1 if the program could not be started or did not exit.
-int runVilog(const std::string& args, std::string* output) {
-  const std::string command = std::string(VILOG_EXECUTABLE) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  std::array<char, 4096> buffer{};
-  std::string text;
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  *output = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<std::string> readLines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  for (std::string field; std::getline(ss, field, ',');) fields.push_back(field);
-  return fields;
-}
-
-// "1700000121.370000000" -> 1700000121370000000 ns, exactly (no round trip through a double, so
-// that a stamp from the log matches a stamp from a CSV file). Nine fraction digits at most.
-std::int64_t secondsTextToNs(const std::string& text) {
-  const std::size_t dot = text.find('.');
-  const std::int64_t whole = std::stoll(text.substr(0, dot));
-  std::string fraction = dot == std::string::npos ? "" : text.substr(dot + 1);
-  fraction.resize(9, '0');
-  return whole * 1000000000LL + std::stoll(fraction);
-}
-
-double nsToSeconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-
-// One pose line of a TUM file: stamp, position and the 7 raw numbers (for the finiteness check).
-struct TumPose {
-  std::int64_t stamp_ns = 0;
-  Eigen::Vector3d p_w_b = Eigen::Vector3d::Zero();
-  std::array<double, 7> values{};
-};
-
-// A TUM trajectory (`t tx ty tz qx qy qz qw`, `#` lines skipped). A line that does not have eight
-// numbers fails the calling test.
-std::vector<TumPose> readTum(const fs::path& p) {
-  std::vector<TumPose> poses;
-  for (const std::string& line : readLines(p)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string stamp;
-    ss >> stamp;
-    TumPose pose;
-    pose.stamp_ns = secondsTextToNs(stamp);
-    for (double& v : pose.values) {
-      std::string word;
-      ss >> word;
-      v = word.empty() ? std::nan("") : std::strtod(word.c_str(), nullptr);
-    }
-    pose.p_w_b = Eigen::Vector3d(pose.values[0], pose.values[1], pose.values[2]);
-    poses.push_back(pose);
-  }
-  return poses;
-}
-
-// Ground-truth position at `stamp_ns`, linear between the two surrounding truth samples (100 Hz;
-// the keyframe stamps fall on samples, the interpolation only covers odd stamps).
-std::optional<Eigen::Vector3d> truthAt(const std::vector<TumPose>& truth, std::int64_t stamp_ns) {
-  const auto it = std::lower_bound(truth.begin(), truth.end(), stamp_ns,
-                                   [](const TumPose& a, std::int64_t t) { return a.stamp_ns < t; });
-  if (it == truth.end()) return std::nullopt;
-  if (it->stamp_ns == stamp_ns) return it->p_w_b;
-  if (it == truth.begin()) return std::nullopt;
-  const TumPose& a = *(it - 1);
-  const double s = static_cast<double>(stamp_ns - a.stamp_ns) /
-                   static_cast<double>(it->stamp_ns - a.stamp_ns);
-  return a.p_w_b + s * (it->p_w_b - a.p_w_b);
-}
-
-// Position error of one estimated pose against the truth (no alignment: the estimate is in the
-// ENU frame of the simulator's origin once GNSS has aligned the heading).
-double positionError(const std::vector<TumPose>& truth, const TumPose& pose) {
-  const std::optional<Eigen::Vector3d> p = truthAt(truth, pose.stamp_ns);
-  return p ? (pose.p_w_b - *p).norm() : std::nan("");
-}
+using namespace vilog::e2e;  // NOLINT: test-local helpers
 
 // Stamps of the fixes of a GNSS stream file (`stamp_ns,...` after the header).
 std::vector<std::int64_t> readFixStamps(const fs::path& p) {
@@ -220,8 +130,8 @@ constexpr int kWindowKeyframes = 20;  // estimator.window of configs/sim/urban.y
 // at 1 % even 600 s have only 4 judged outliers; at 5 % these 400 s have 17 (the simulator draws
 // its random numbers for every fix whatever the rate, so the 1 % outliers are among the 5 %
 // ones). Offsets are 2–20 m in a random direction (sim defaults), the fixes' σ 5 cm horizontal,
-// 10 cm vertical. (At 5 % the outliers of the first 48 s also reach the heading alignment: its
-// fit RMS is 1.9 m instead of 0.13 m.)
+// 10 cm vertical. (At 5 % the outliers of the first 48 s also reach the heading alignment, which
+// drops them against the median residual.)
 class MultipathOutliers : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

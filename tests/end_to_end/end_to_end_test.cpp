@@ -13,22 +13,13 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "run_util.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-int runVilog(const std::string& args, std::string* output = nullptr) {
-  const std::string command = std::string(VILOG_EXECUTABLE) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  std::array<char, 4096> buffer{};
-  std::string text;
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  if (output != nullptr) *output = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using vilog::e2e::runVilog;
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -1,0 +1,94 @@
+// The I topology end to end (`configs/sim/urban_i.yaml`): no GNSS, so the estimate is in the
+// IMU's own gravity-aligned frame; anchored at the first keyframe's true pose, its drift from the
+// static start is what the IMU and the zero-velocity/zero-rotation updates of the static start
+// give. Measured (seed 1): 0.002 m at 29 s (end of the 30 s static start), 1.07 m at 60 s
+// (30 s of driving), 14.4 m at 90 s.
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "run_util.h"
+
+namespace {
+
+using namespace vilog::e2e;  // NOLINT: test-local helpers
+
+Eigen::Isometry3d poseOf(const TumPose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p.p_w_b;
+  T.linear() = Eigen::Quaterniond(p.values[6], p.values[3], p.values[4], p.values[5])
+                   .normalized()
+                   .toRotationMatrix();
+  return T;
+}
+
+class ImuOnlyStart : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("vilog_imu_only_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    const std::string config = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_i.yaml";
+    const std::string sets = " --set source.duration_s=62";
+    run_status_ = runVilog("run " + config + sets + " --out " + (root_ / "run").string(), &run_log_);
+    sim_status_ = runVilog("sim " + config + sets + " --out " + (root_ / "data").string(), &sim_log_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // Position error of the keyframe nearest to `t_s` after the data start, the estimate anchored
+  // at the first keyframe's true pose (position and rotation).
+  static double driftAt(double t_s) {
+    const std::vector<TumPose> est = readTum(root_ / "run" / "trajectory.tum");
+    const std::vector<TumPose> truth = readTum(root_ / "data" / "groundtruth.tum");
+    if (est.empty() || truth.empty()) return std::nan("");
+    const std::optional<Eigen::Vector3d> p0 = truthAt(truth, est.front().stamp_ns);
+    // The truth's rotation at the first keyframe (a 100 Hz sample: keyframe stamps fall on them).
+    const TumPose* g0 = nullptr;
+    for (const TumPose& g : truth) {
+      if (g.stamp_ns == est.front().stamp_ns) g0 = &g;
+    }
+    if (!p0 || g0 == nullptr) return std::nan("");
+    const Eigen::Isometry3d T_anchor = poseOf(*g0) * poseOf(est.front()).inverse();
+    const std::int64_t t_ns = truth.front().stamp_ns + static_cast<std::int64_t>(t_s * 1e9);
+    const TumPose* nearest = &est.front();
+    for (const TumPose& e : est) {
+      if (std::llabs(e.stamp_ns - t_ns) < std::llabs(nearest->stamp_ns - t_ns)) nearest = &e;
+    }
+    const std::optional<Eigen::Vector3d> p_true = truthAt(truth, nearest->stamp_ns);
+    if (!p_true) return std::nan("");
+    return (T_anchor * nearest->p_w_b - *p_true).norm();
+  }
+
+  static fs::path root_;
+  static std::string run_log_, sim_log_;
+  static int run_status_, sim_status_;
+};
+
+fs::path ImuOnlyStart::root_;
+std::string ImuOnlyStart::run_log_, ImuOnlyStart::sim_log_;
+int ImuOnlyStart::run_status_ = -1, ImuOnlyStart::sim_status_ = -1;
+
+TEST_F(ImuOnlyStart, TheStaticStartDoesNotDrift) {
+  ASSERT_EQ(run_status_, 0) << run_log_;
+  ASSERT_EQ(sim_status_, 0) << sim_log_;
+  // Without the updates (zero_velocity.enabled: false) the 30 s at rest drift 3.3 m, mostly
+  // upward (the unobserved accelerometer bias).
+  const double at_rest = driftAt(29.0);
+  std::cout << "[ imu only ] drift at 29 s (at rest) " << at_rest << " m, at 60 s (30 s driving) "
+            << driftAt(60.0) << " m\n";
+  EXPECT_LT(at_rest, 0.01);
+}
+
+TEST_F(ImuOnlyStart, ThirtySecondsOfDrivingStayWithinMetres) {
+  ASSERT_EQ(run_status_, 0) << run_log_;
+  // Measured 1.07 m; 18 m without the static start's updates.
+  EXPECT_LT(driftAt(60.0), 2.0);
+}
+
+}  // namespace
