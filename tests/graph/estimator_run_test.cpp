@@ -150,5 +150,47 @@ TEST(EstimatorRun, RoutesSolvesAndWritesWithoutLeakingTruth) {
   fs::remove_all(base);
 }
 
+
+// A GNSS fix stamped at a scheduled keyframe's own time comes after the IMU sample that made the
+// keyframe (equal stamps, source order). The window waits until the stream has moved past the
+// stamp, so the fix's factor is in the window where its keyframe is the newest: that window's
+// topology is IG. (Solved on the IMU sample, it was I, and the factor reached a later window.)
+TEST(EstimatorRun, AMeasurementAtTheKeyframesOwnStampIsInItsWindow) {
+  const fs::path out = fs::temp_directory_path() / "vilog_graph_estimator_run_tie";
+  fs::remove_all(out);
+  RunSetup s(out.string(), false);
+  std::vector<KeyframeId> fix_keyframes;
+  s.gnss->on_consume = [&](const MeasurementData& m) {
+    const KeyframeId kf = s.gnss->context().graph->requestNavState(stampOf(m), seconds(0.01));
+    if (kf != kNoKeyframe) fix_keyframes.push_back(kf);
+  };
+  s.gnss->on_emit = [&](WindowBatch& batch) {
+    for (const KeyframeId kf : fix_keyframes) {
+      batch.add(std::make_shared<AbsoluteFactor>(
+          modality::kGnss, kf, state_names::navSpeedBias(kf),
+          Eigen::Map<const Eigen::VectorXd>(
+              s.gnss->context().states->find(state_names::navSpeedBias(kf)), 9),
+          1.0));
+    }
+    fix_keyframes.clear();
+  };
+  EstimatorRunOptions options;
+  options.progress = false;
+  {
+    EstimatorRun estimator(s.run, options);
+    estimator.execute();
+  }
+  // Keyframes 0, 0.5, 0.7 (made by the fix's request), 1.2, 1.7, 2.2, 2.7 (1.7 and 2.7
+  // scheduled on the IMU sample, then reused by the fix): the windows whose newest keyframe
+  // carries a fix.
+  const std::string topology = readFile(out / "topology.csv");
+  for (const char* stamp : {"0.700000000", "1.700000000", "2.700000000"}) {
+    const std::size_t row = topology.find(std::string(",") + stamp + ",");
+    ASSERT_NE(row, std::string::npos) << stamp << "\n" << topology;
+    EXPECT_EQ(topology.substr(row + 13, 3), "IG,") << stamp << "\n" << topology;
+  }
+  fs::remove_all(out);
+}
+
 }  // namespace
 }  // namespace vilog::kernel::test

@@ -100,6 +100,10 @@ EstimatorTotals EstimatorRun::execute() {
       stream_time = stamp;
       any = true;
     }
+    // A window waits until the stream has moved past its newest keyframe: measurements stamped
+    // at the keyframe's own time (a GNSS fix on the IMU's sample grid, a hardware-triggered
+    // camera) may still come after the IMU sample that made it, and belong to this window.
+    if (stamp > stream_time && graph_->readyToSolve(stream_time)) solve();
     stream_time = std::max(stream_time, stamp);
     const auto it = index.find(measurement.sensor);
     if (it == index.end()) {
@@ -119,7 +123,6 @@ EstimatorTotals EstimatorRun::execute() {
     }
     ++totals.measurements;
     graph_->scheduleKeyframe(stream_time);
-    if (graph_->readyToSolve(stream_time)) solve();
     progress(false);
   }
   // The end of the data: everything delivered is in; solve what is pending.
