@@ -1,5 +1,11 @@
 # IG topology on the mav scenario: IMU + GNSS.
 include: mav.yaml
+# Keyframes at the GNSS epochs, as GNSS/INS smoothers keep their states: the fixes request
+# theirs, and max_interval_s (1 s, the fix period) keeps them coming through an outage; the
+# motion triggers are set out of reach. With no camera or LiDAR to keep tracked, keyframes
+# between the fixes only add windows, and a window of 20 keyframes spanning 20 s holds the yaw
+# better (mav 150 s: 801 windows -> 153, ATE 0.037 -> 0.022 m).
+estimator: { keyframe: { max_interval_s: 1.0, min_translation_m: 100.0, min_rotation_deg: 90.0 } }
 sensors:
   cam0: null
   lidar0: null

@@ -319,9 +319,16 @@ TEST_F(GnssOutage, RunCompletesWithFinitePosesAndBoundedError) {
 
   for (const char* file : {"trajectory.tum", "trajectory_realtime.tum"}) {
     const std::vector<TumPose> poses = readTum(root_ / "run" / file);
-    ASSERT_GT(poses.size(), 500U) << file;
-    for (const TumPose& pose : poses) {
+    // A keyframe at least every estimator.keyframe.max_interval_s (1 s in urban_ig.yaml), in
+    // the outage too: no gap in the output longer than that.
+    ASSERT_GE(poses.size(), static_cast<std::size_t>(kDuration) - 1) << file;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const TumPose& pose = poses[i];
       for (double v : pose.values) ASSERT_TRUE(std::isfinite(v)) << file << " at " << pose.stamp_ns;
+      if (i > 0) {
+        EXPECT_LE(pose.stamp_ns - poses[i - 1].stamp_ns, 1'000'000'000LL + 1'000)
+            << file << ": gap before " << pose.stamp_ns;
+      }
     }
     // The estimate reaches the end of the data (the run did not stop in the outage).
     EXPECT_GE(poses.back().stamp_ns, relative(start, kDuration - 1.0)) << file;

@@ -89,8 +89,8 @@ TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
 }
 
 // The accuracy goal (ATE <= 0.10 m, ARE <= 0.3 deg on 1200 s: the `long` test) already
-// on the shortened 150 s run (measured ATE 0.028 m, unaligned 0.031 m, ARE 0.34 deg: the ARE
-// of 150 s, mostly the 30 s static start and one turn, is less well aligned than 1200 s).
+// on the shortened 150 s run (measured ATE 0.015 m, unaligned 0.017 m, ARE 0.18 deg with the
+// keyframes at the GNSS epochs; 0.028 m, 0.031 m, 0.34 deg with a keyframe every 0.5 m).
 // GNSS must be aligned and in use.
 TEST_F(UrbanIgEndToEnd, GnssAidedAccuracyIsBounded) {
   ASSERT_EQ(live_status_, 0) << live_output_;
@@ -99,7 +99,7 @@ TEST_F(UrbanIgEndToEnd, GnssAidedAccuracyIsBounded) {
   const double ate = summary["ate_m"].as<double>();
   const double ate_noalign = summary["ate_m_noalign"].as<double>();
   EXPECT_LT(ate, 0.10);
-  EXPECT_LT(summary["are_deg"].as<double>(), 1.0);
+  EXPECT_LT(summary["are_deg"].as<double>(), 0.3);
   // The estimate is in the ENU frame of the origin: unaligned it is nearly as good (without
   // GNSS, dead reckoning over 150 s is off by hundreds of metres).
   EXPECT_LT(ate_noalign, 0.10);

@@ -33,13 +33,14 @@
 namespace vilog::kernel {
 namespace {
 
-// Windows solved before timing: the 20-keyframe window is full after ~10 s of data and the
-// GNSS heading alignment (one window of 50 LM iterations) happens near window 111.
+// Windows solved before timing: the 20-keyframe window is full after 20 s of data and the
+// GNSS heading alignment (one window of 50 LM iterations) happens near window 48.
 constexpr int kWarmupWindows = 130;
-// Windows timed per repetition (~150 s of data at 2 keyframes per second).
+// Windows timed per repetition (300 s of data: urban_ig.yaml keeps a keyframe at each 1 Hz
+// GNSS fix).
 constexpr int kTimedWindows = 300;
 // Enough data for the warm-up and the timed windows (with margin).
-constexpr const char* kDuration = "source.duration_s=260";
+constexpr const char* kDuration = "source.duration_s=480";
 
 // One in-process estimator run, stepped window by window. It mirrors EstimatorRun::execute()
 // (pipeline/estimator_run.cpp) without the outputs: the same initialisation order, the same
@@ -75,23 +76,29 @@ class WindowStepper {
   WindowStepper(const WindowStepper&) = delete;
   WindowStepper& operator=(const WindowStepper&) = delete;
 
-  /// Feeds measurements until a window is ready to solve; false at the end of the data.
+  /// Feeds measurements until a window is ready to solve; false at the end of the data. As the
+  /// run loop: the readiness test runs when a larger stamp arrives, before that measurement is
+  /// consumed (it is kept for the next call).
   bool advance() {
-    Measurement measurement;
-    while (run_.source->next(measurement)) {
-      stream_time_ = std::max(stream_time_, stampOf(measurement.data));
+    while (true) {
+      if (!has_pending_) {
+        if (!run_.source->next(pending_)) return false;
+        has_pending_ = true;
+      }
+      const Timestamp stamp = stampOf(pending_.data);
+      if (stamp > stream_time_ && graph_->readyToSolve(stream_time_)) return true;
+      has_pending_ = false;
+      stream_time_ = std::max(stream_time_, stamp);
       for (SensorInstance& sensor : run_.sensors) {
-        if (sensor.node.instance != measurement.sensor) continue;
+        if (sensor.node.instance != pending_.sensor) continue;
         try {
-          sensor.plugin->consume(measurement.data);
+          sensor.plugin->consume(pending_.data);
         } catch (const std::exception& e) {
           graph_->markFailed(sensor.node.instance, e.what());
         }
       }
       graph_->scheduleKeyframe(stream_time_);
-      if (graph_->readyToSolve(stream_time_)) return true;
     }
-    return false;
   }
 
   /// Solves the ready window (the world-frame changes are taken, as the run loop takes them).
@@ -117,6 +124,8 @@ class WindowStepper {
   std::unique_ptr<ServiceRegistryImpl> services_;
   std::unique_ptr<GraphManager> graph_;
   Timestamp stream_time_ = 0;
+  Measurement pending_;
+  bool has_pending_ = false;
 };
 
 void BM_WindowSolve(benchmark::State& state) {
