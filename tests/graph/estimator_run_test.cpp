@@ -150,7 +150,6 @@ TEST(EstimatorRun, RoutesSolvesAndWritesWithoutLeakingTruth) {
   fs::remove_all(base);
 }
 
-
 // A GNSS fix stamped at a scheduled keyframe's own time comes after the IMU sample that made the
 // keyframe (equal stamps, source order). The window waits until the stream has moved past the
 // stamp, so the fix's factor is in the window where its keyframe is the newest: that window's
@@ -185,9 +184,13 @@ TEST(EstimatorRun, AMeasurementAtTheKeyframesOwnStampIsInItsWindow) {
   // carries a fix.
   const std::string topology = readFile(out / "topology.csv");
   for (const char* stamp : {"0.700000000", "1.700000000", "2.700000000"}) {
-    const std::size_t row = topology.find(std::string(",") + stamp + ",");
+    // Row "window,newest_stamp,topology,...": the field after the stamp.
+    const std::string key = std::string(",") + stamp + ",";
+    const std::size_t row = topology.find(key);
     ASSERT_NE(row, std::string::npos) << stamp << "\n" << topology;
-    EXPECT_EQ(topology.substr(row + 13, 3), "IG,") << stamp << "\n" << topology;
+    const std::size_t begin = row + key.size();
+    EXPECT_EQ(topology.substr(begin, topology.find(',', begin) - begin), "IG")
+        << stamp << "\n" << topology;
   }
   fs::remove_all(out);
 }

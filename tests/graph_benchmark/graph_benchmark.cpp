@@ -77,8 +77,8 @@ class WindowStepper {
   WindowStepper& operator=(const WindowStepper&) = delete;
 
   /// Feeds measurements until a window is ready to solve; false at the end of the data. As the
-  /// run loop: the readiness test runs when a larger stamp arrives, before that measurement is
-  /// consumed (it is kept for the next call).
+  /// run loop: the readiness test runs before each measurement is consumed (the one that made
+  /// the window ready is kept for the next call).
   bool advance() {
     while (true) {
       if (!has_pending_) {
@@ -86,7 +86,7 @@ class WindowStepper {
         has_pending_ = true;
       }
       const Timestamp stamp = stampOf(pending_.data);
-      if (stamp > stream_time_ && graph_->readyToSolve(stream_time_)) return true;
+      if (graph_->readyToSolveBefore(stamp, stream_time_)) return true;
       has_pending_ = false;
       stream_time_ = std::max(stream_time_, stamp);
       for (SensorInstance& sensor : run_.sensors) {

@@ -220,6 +220,10 @@ bool GraphManager::readyToSolve(Timestamp stream_time) {
   return true;
 }
 
+bool GraphManager::readyToSolveBefore(Timestamp next_stamp, Timestamp stream_time) {
+  return next_stamp > stream_time && readyToSolve(stream_time);
+}
+
 // --- factors and blocks ---
 
 FactorId GraphManager::addFactor(const std::string& owner, std::shared_ptr<const Factor> factor) {

@@ -103,6 +103,12 @@ class GraphManager final : public vilog::GraphAccess {
   /// newest is at or before `stream_time` and every sensor's readyUntil() (sensors failed in
   /// this window excepted).
   bool readyToSolve(Timestamp stream_time);
+  /// The run loop's test, made before the measurement stamped `next_stamp` is handed out:
+  /// readyToSolve(stream_time), but only once the stream moves past `stream_time`, so that every
+  /// measurement stamped at the newest keyframe's own time (a GNSS fix on the IMU's sample grid,
+  /// a camera triggered by the IMU) is in its window whatever order the source gave equal stamps
+  /// in (protocol item 2).
+  bool readyToSolveBefore(Timestamp next_stamp, Timestamp stream_time);
   /// Whether keyframes were made since the last solve.
   bool hasPendingKeyframes() const;
   /// Solves one window (see the class comment) and returns its record.

@@ -100,10 +100,8 @@ EstimatorTotals EstimatorRun::execute() {
       stream_time = stamp;
       any = true;
     }
-    // A window waits until the stream has moved past its newest keyframe: measurements stamped
-    // at the keyframe's own time (a GNSS fix on the IMU's sample grid, a hardware-triggered
-    // camera) may still come after the IMU sample that made it, and belong to this window.
-    if (stamp > stream_time && graph_->readyToSolve(stream_time)) solve();
+    // Before this measurement: a window waits until the stream moves past its newest keyframe.
+    if (graph_->readyToSolveBefore(stamp, stream_time)) solve();
     stream_time = std::max(stream_time, stamp);
     const auto it = index.find(measurement.sensor);
     if (it == index.end()) {
