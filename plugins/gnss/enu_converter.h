@@ -3,14 +3,11 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <optional>
 
+#include "vilog/world_frame.h"
+
 namespace vilog::gnss {
 
-/// A WGS-84 geodetic point: latitude and longitude in degrees, ellipsoidal height in m.
-struct GeodeticPoint {
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double h_m = 0.0;
-};
+using vilog::GeodeticPoint;  // the SDK's (vilog/world_frame.h): the world frame's origin too
 
 /// Geodetic → local east-north-up, the world frame w (DESIGN.md, conventions), with
 /// GeographicLib's LocalCartesian on the WGS-84 ellipsoid. The origin is either given up front

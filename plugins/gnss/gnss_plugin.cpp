@@ -390,7 +390,7 @@ bool GnssPlugin::tryAlign() {
                   " m over " + std::to_string(pairs.size()) + " fixes yet; waiting for more track");
     return false;
   }
-  if (!context_.graph->transformWorld(result->T_enu_old)) {
+  if (!context_.graph->transformWorld(result->T_enu_old, *enu_.origin())) {
     warn("GNSS heading alignment: the graph refused the world transform (yaw " +
          fmt(result->yaw_rad * kRadToDeg) + " deg); retrying at the next window");
     return false;

@@ -59,6 +59,11 @@ bool ImuPropagator::anchorFor(Timestamp t, Timestamp& stamp, NavState& state) co
   return false;
 }
 
+Timestamp ImuPropagator::coveredUntil() const {
+  if (!initialized() || buffer_.empty()) return kTimestampMin;
+  return buffer_.newest();
+}
+
 bool ImuPropagator::navStateAt(Timestamp t, NavSample& out) const {
   Timestamp t0 = 0;
   NavState s0;

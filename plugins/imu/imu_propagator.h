@@ -59,6 +59,7 @@ class ImuPropagator final : public ImuPropagation {
 
   // --- ImuPropagation ---
   bool navStateAt(Timestamp t, NavSample& out) const override;
+  Timestamp coveredUntil() const override;
   bool preintegrate(Timestamp t0, Timestamp t1, PreintegratedDelta& out) const override;
 
  private:

@@ -101,10 +101,13 @@ void validateOptions(const ChiSquarePolicy::Options& options, const std::string&
   }
 }
 
-// Per (modality, keyframe): how many factors were judged and which were rejected.
+// Per frame (modality, keyframe, sensor): the factors judged and rejected in this window, and the
+// frame's history as the kernel keeps it (N^all and those culled in earlier windows).
 struct Group {
   std::vector<FactorId> all;
   std::vector<FactorId> rejected;
+  int frame_all = 0;
+  int frame_removed = 0;
 };
 
 }  // namespace
@@ -182,12 +185,15 @@ bool ChiSquarePolicy::isFrameModality(Modality m) const {
 
 PolicyDecision ChiSquarePolicy::decide(const std::vector<FactorResidual>& factors,
                                        const PolicyWindow& /*window*/) {
-  // std::map keys: the groups are visited in (modality, keyframe) order whatever the input order.
-  std::map<std::pair<Modality, KeyframeId>, Group> groups;
+  // std::map keys: the groups are visited in (modality, keyframe, sensor) order whatever the
+  // input order.
+  std::map<std::tuple<Modality, KeyframeId, std::string>, Group> groups;
   for (const FactorResidual& f : factors) {
     if (f.modality == modality::kImu || f.modality == modality::kPrior) continue;
-    Group& group = groups[{f.modality, f.keyframe}];
+    Group& group = groups[{f.modality, f.keyframe, f.sensor}];
     group.all.push_back(f.id);
+    group.frame_all = std::max(group.frame_all, f.frame_all);
+    group.frame_removed = std::max(group.frame_removed, f.frame_removed);
     const bool rejected = f.dim > 0 && (std::isnan(f.d2) || f.d2 > threshold(f.dim));
     if (rejected) group.rejected.push_back(f.id);
   }
@@ -196,21 +202,28 @@ PolicyDecision ChiSquarePolicy::decide(const std::vector<FactorResidual>& factor
   std::size_t degraded_frames = 0;
   for (const auto& [key, group] : groups) {
     if (group.rejected.empty()) continue;
+    // Algorithm 1: the share of the frame's N^all removed so far, this window's rejections
+    // included (a frame that lost 40 % in one window and a third of the rest in the next has
+    // lost 60 %). Without the kernel's tallies (frame_all 0) the window's factors are N^all.
+    const int removed_before = group.frame_removed;
+    const int n_all = std::max(group.frame_all,
+                               static_cast<int>(group.all.size()) + removed_before);
     const double rejected_share =
-        static_cast<double>(group.rejected.size()) / static_cast<double>(group.all.size());
+        static_cast<double>(removed_before + static_cast<int>(group.rejected.size())) /
+        static_cast<double>(n_all);
     const bool degraded = rejected_share > options_.frame_reject_ratio;
-    const bool whole_frame = degraded && isFrameModality(key.first);
+    const bool whole_frame = degraded && isFrameModality(std::get<0>(key));
     const std::vector<FactorId>& removed = whole_frame ? group.all : group.rejected;
     decision.remove.insert(decision.remove.end(), removed.begin(), removed.end());
     if (degraded) {
-      decision.degraded.push_back({key.first, key.second});
+      decision.degraded.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key)});
       if (whole_frame) ++degraded_frames;
     }
   }
   std::sort(decision.remove.begin(), decision.remove.end());
   decision.remove.erase(std::unique(decision.remove.begin(), decision.remove.end()),
                         decision.remove.end());
-  // Already in (modality, keyframe) order: the groups were visited in that order.
+  // Already in (modality, keyframe, sensor) order: the groups were visited in that order.
 
   if (log_ != nullptr && !decision.remove.empty()) {
     log_->debug("chi2 policy: " + std::to_string(decision.remove.size()) + " of " +

@@ -16,10 +16,12 @@ namespace vilog::policies {
 /// residual dimension at the configured confidence, D > χ²(confidence, dim).
 ///
 /// Modalities are judged in one of two ways:
-///   - frame modalities (`frame_modalities`, default V and L): per (modality, keyframe) group.
-///     Each rejected factor is removed; when strictly more than `frame_reject_ratio` of the
-///     group's factors were rejected (rejected / total > ratio, so exactly 50 % is kept at the
-///     default 0.5), every factor of the group is removed and the pair is declared degraded.
+///   - frame modalities (`frame_modalities`, default V and L): per frame (one sensor's factors
+///     of the modality on one keyframe). Each rejected factor is removed; when strictly more than
+///     `frame_reject_ratio` of the frame's N^all were removed (those culled in earlier windows
+///     plus this window's rejections, over N^all: (removed + rejected) / N^all > ratio, so
+///     exactly 50 % is kept at the default 0.5), every remaining factor of the frame is removed
+///     and the frame is declared degraded.
 ///   - every other modality letter except I and P (GNSS and plugin-defined letters): factor by
 ///     factor; each rejected factor is removed. The pair (modality, keyframe) is declared
 ///     degraded when more than `frame_reject_ratio` of that keyframe's factors of the modality
@@ -28,13 +30,14 @@ namespace vilog::policies {
 ///     keyframe stay, unlike for a frame modality.
 ///   - IMU (I) and prior (P) factors are never judged, never removed, never counted.
 ///
-/// "total" counts the factors the policy is given (the window's still-active factors: culling
-/// is sticky, removed factors are not shown again). A D that is NaN is treated as rejected (an
+/// N^all and the earlier removals come with each factor (FactorResidual::frame_all,
+/// frame_removed: the kernel keeps them, so the policy stays stateless); when they are absent
+/// (0) the factors given are the frame's N^all. A D that is NaN is treated as rejected (an
 /// evaluation that produced no usable residual is not consistent); +Inf exceeds every threshold.
 /// A factor with dim <= 0 has no χ² distribution and is never rejected (it is still counted).
 ///
 /// The output is deterministic whatever the input order: removed ids sorted ascending without
-/// duplicates, degraded pairs sorted by (modality, keyframe).
+/// duplicates, degraded pairs sorted by (modality, keyframe, sensor).
 class ChiSquarePolicy final : public ElasticPolicy {
  public:
   /// The effective configuration, with the defaults the parameters declare.

@@ -47,5 +47,14 @@ SensorPlugin::~SensorPlugin() = default;
 ElasticPolicy::~ElasticPolicy() = default;
 SourcePlugin::~SourcePlugin() = default;
 ImuPropagation::~ImuPropagation() = default;
+
+std::size_t ImuPropagation::navStatesAt(const Timestamp* stamps, std::size_t count,
+                                        NavSample* out) const {
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i > 0 && stamps[i] < stamps[i - 1]) return i;
+    if (!navStateAt(stamps[i], out[i])) return i;
+  }
+  return count;
+}
 DepthProvider::~DepthProvider() = default;
 }  // namespace vilog

@@ -70,8 +70,16 @@ class FakeGraph final : public GraphAccess {
   }
   bool isActive(FactorId) const override { return true; }
 
-  bool transformWorld(const Pose& T_new_old) override {
+  bool isDegraded(const std::string&, KeyframeId) const override { return false; }
+  WorldFrame worldFrame() const override { return world; }
+  bool declareWorldEnu(const GeodeticPoint& origin) override {
+    if (world.enu) return false;
+    world = WorldFrame{true, origin};
+    return true;
+  }
+  bool transformWorld(const Pose& T_new_old, const GeodeticPoint& origin) override {
     transforms.push_back(T_new_old);
+    if (world.enu) return false;
     const Eigen::Vector3d z = T_new_old.q * Eigen::Vector3d::UnitZ();
     if ((z - Eigen::Vector3d::UnitZ()).norm() > 1e-9 || refuse_transform) return false;
     for (const KeyframeInfo& kf : keyframes_) {
@@ -80,6 +88,7 @@ class FakeGraph final : public GraphAccess {
     }
     const std::function<Pose(Timestamp)> old = pose_at;
     pose_at = [old, T_new_old](Timestamp t) { return T_new_old * old(t); };
+    world = WorldFrame{true, origin};
     return true;
   }
 
@@ -87,6 +96,7 @@ class FakeGraph final : public GraphAccess {
   void marginalizeOldest(SensorPlugin& sensor);
 
   std::function<Pose(Timestamp)> pose_at = [](Timestamp) { return Pose(); };
+  WorldFrame world;
   bool initialized = true;
   Timestamp imu_until = INT64_MAX;
   bool refuse_transform = false;

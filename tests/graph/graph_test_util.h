@@ -49,6 +49,7 @@ class FakePropagation final : public ImuPropagation {
     return true;
   }
   bool preintegrate(Timestamp, Timestamp, PreintegratedDelta&) const override { return false; }
+  Timestamp coveredUntil() const override { return until_; }
   Timestamp until_;
   mutable int calls = 0;
 };

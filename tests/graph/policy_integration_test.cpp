@@ -142,7 +142,7 @@ TEST(PolicyIntegration, CullsStickyRefusesImuAndPriorAndRecords) {
   EXPECT_EQ(rec.factors_after.at(modality::kImu), 3);
   EXPECT_EQ(rec.factors_after.at(modality::kPrior), 1);
   ASSERT_EQ(rec.degraded.size(), 1u);
-  EXPECT_EQ(rec.degraded[0], (DegradedPair{modality::kGnss, newest}));
+  EXPECT_EQ(rec.degraded[0], (DegradedPair{modality::kGnss, newest, "gnss0"}));
   EXPECT_EQ(rec.topology, "I");  // G on the newest keyframe was culled
   EXPECT_EQ(rec.index, 4);
   EXPECT_EQ(rec.newest.id, newest);

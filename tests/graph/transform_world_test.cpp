@@ -139,12 +139,12 @@ TEST(TransformWorld, EveryFactorCostIsUnchangedByYawAndTranslation) {
 
   // A roll is refused, and changes nothing.
   const Pose roll(Vec3(1, 2, 3), Quat(Eigen::AngleAxisd(0.1, Vec3::UnitX())));
-  EXPECT_FALSE(graph.transformWorld(roll));
+  EXPECT_FALSE(graph.transformWorld(roll, GeodeticPoint{}));
   EXPECT_NEAR((Pose::fromArray(states.find(state_names::navPose(graph.keyframes()[0].id))).p -
                poses_before.at(graph.keyframes()[0].id).p).norm(), 0.0, 0.0);
 
   const Pose T_new_old(Vec3(3.0, -2.0, 1.5), Quat(Eigen::AngleAxisd(0.7, Vec3::UnitZ())));
-  ASSERT_TRUE(graph.transformWorld(T_new_old));
+  ASSERT_TRUE(graph.transformWorld(T_new_old, GeodeticPoint{}));
   // The nav blocks moved: p' = R p + t, q' = R q, v' = R v.
   for (const KeyframeInfo& k : graph.keyframes()) {
     const Pose now = Pose::fromArray(states.find(state_names::navPose(k.id)));
@@ -204,13 +204,13 @@ TEST(TransformWorld, RefusedWhileAPluginPriorOnAKeyframeIsInTheWindow) {
     fixture.graph->solveWindow();
   }
   const Pose before = Pose::fromArray(fixture.states.find(state_names::navPose(0)));
-  EXPECT_FALSE(fixture.graph->transformWorld(T_new_old)) << "keyframe 0's prior is in the window";
+  EXPECT_FALSE(fixture.graph->transformWorld(T_new_old, GeodeticPoint{})) << "keyframe 0's prior is in the window";
   EXPECT_EQ((Pose::fromArray(fixture.states.find(state_names::navPose(0))).p - before.p).norm(), 0.0);
   for (int k = 2; k < 6; ++k) {  // window 3: keyframe 0 and its prior are marginalised
     fixture.graph->scheduleKeyframe(seconds(k));
     fixture.graph->solveWindow();
   }
-  EXPECT_TRUE(fixture.graph->transformWorld(T_new_old));
+  EXPECT_TRUE(fixture.graph->transformWorld(T_new_old, GeodeticPoint{}));
 }
 
 TEST(TransformWorld, WithoutRotatingThePriorTheCostWouldChange) {

@@ -54,7 +54,10 @@ class FakeGraph final : public GraphAccess {
   std::vector<KeyframeInfo> keyframes() const override { return {}; }
   std::optional<KeyframeInfo> keyframe(KeyframeId) const override { return std::nullopt; }
   bool isActive(FactorId id) const override { return inactive.count(id) == 0; }
-  bool transformWorld(const Pose&) override { return false; }
+  bool isDegraded(const std::string&, KeyframeId) const override { return false; }
+  WorldFrame worldFrame() const override { return {}; }
+  bool transformWorld(const Pose&, const GeodeticPoint&) override { return false; }
+  bool declareWorldEnu(const GeodeticPoint&) override { return false; }
   std::set<FactorId> inactive;
 };
 

@@ -140,6 +140,7 @@ class SimPropagation final : public ImuPropagation {
     return true;
   }
   bool preintegrate(Timestamp, Timestamp, PreintegratedDelta&) const override { return false; }
+  Timestamp coveredUntil() const override { return (kKeyframes - 1) * kKeyframeSpacing; }
 
  private:
   const StateRegistryImpl& states_;

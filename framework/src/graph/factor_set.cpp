@@ -7,6 +7,7 @@ namespace vilog::kernel {
 FactorId FactorSet::add(std::shared_ptr<const Factor> factor, std::string owner,
                         ceres::internal::ResidualBlock* residual_block) {
   const FactorId id = next_id_++;
+  if (factor->keyframe() != kNoKeyframe) ++frames_[{factor->keyframe(), owner}].active;
   active_.emplace(id, FactorEntry{id, std::move(factor), std::move(owner), residual_block});
   return id;
 }
@@ -18,7 +19,15 @@ FactorEntry FactorSet::remove(FactorId id, FactorExit why) {
   }
   FactorEntry entry = std::move(it->second);
   active_.erase(it);
-  if (why == FactorExit::kCulled) culled_.emplace(entry.factor->keyframe(), entry.factor);
+  const KeyframeId keyframe = entry.factor->keyframe();
+  if (why == FactorExit::kCulled) culled_.emplace(keyframe, entry.factor);
+  if (keyframe != kNoKeyframe) {
+    const auto frame = frames_.find({keyframe, entry.owner});
+    if (frame != frames_.end()) {
+      --frame->second.active;
+      if (why == FactorExit::kCulled) ++frame->second.culled;
+    }
+  }
   return entry;
 }
 
@@ -36,6 +45,12 @@ bool FactorSet::wasCulled(const Factor* factor) const {
 
 void FactorSet::forgetCulledUpTo(KeyframeId keyframe) {
   culled_.erase(culled_.begin(), culled_.upper_bound(keyframe));
+  frames_.erase(frames_.begin(), frames_.lower_bound({keyframe + 1, std::string()}));
+}
+
+FrameTally FactorSet::frame(const std::string& owner, KeyframeId keyframe) const {
+  const auto it = frames_.find({keyframe, owner});
+  return it == frames_.end() ? FrameTally{} : it->second;
 }
 
 }  // namespace vilog::kernel

@@ -26,6 +26,15 @@ struct FactorEntry {
   ceres::internal::ResidualBlock* residual_block = nullptr;
 };
 
+/// One frame's tally (a frame: one sensor's factors on one keyframe): its active factors and
+/// those culled so far. N^all = active + culled (a factor its plugin retired, e.g. replaced by a
+/// re-association, no longer counts; its replacement does).
+struct FrameTally {
+  int active = 0;
+  int culled = 0;
+  int all() const { return active + culled; }
+};
+
 /// The window's active factors by id (ids from 1, in order of addition, never reused), and the
 /// memory of culled factors so that culling stays sticky: a factor object the policy removed is
 /// refused if its plugin offers it again (until its keyframe leaves the window).
@@ -47,12 +56,18 @@ class FactorSet {
 
   /// Whether this very factor object was culled (sticky culling).
   bool wasCulled(const Factor* factor) const;
-  /// Forgets culled factors whose keyframe is `keyframe` or older (it left the window).
+  /// Forgets culled factors and frame tallies whose keyframe is `keyframe` or older (it left
+  /// the window).
   void forgetCulledUpTo(KeyframeId keyframe);
+
+  /// The tally of `owner`'s frame on `keyframe` (zeros when it has none). Factors on no
+  /// keyframe (kNoKeyframe) belong to no frame.
+  FrameTally frame(const std::string& owner, KeyframeId keyframe) const;
 
  private:
   std::map<FactorId, FactorEntry> active_;
   std::multimap<KeyframeId, std::shared_ptr<const Factor>> culled_;
+  std::map<std::pair<KeyframeId, std::string>, FrameTally> frames_;  // keyframe first: pruned in order
   FactorId next_id_ = 1;
 };
 

@@ -234,6 +234,11 @@ FactorId GraphManager::addFactor(const std::string& owner, std::shared_ptr<const
          std::to_string(factor->keyframe()) + "): refused, culling is sticky");
     return factors_.reserveInactive();
   }
+  if (factor->keyframe() != kNoKeyframe && degraded_.count({factor->keyframe(), owner})) {
+    debug("'" + owner + "' added a factor on keyframe " + std::to_string(factor->keyframe()) +
+          ", where its frame was declared degraded: refused (a degraded frame stays degraded)");
+    return factors_.reserveInactive();
+  }
   for (const std::string& name : factor->blocks()) {
     const BlockInfo* info = states_.info(name);
     if (info == nullptr) {
@@ -383,6 +388,12 @@ int GraphManager::cull(WindowRecord& record, double& largest_judged_d2) {
     const auto kf = keyframes_.find(r.keyframe);
     r.stamp = kf ? kf->stamp : 0;
     r.dim = entry.factor->residualDim();
+    r.sensor = entry.owner;
+    if (r.keyframe != kNoKeyframe) {
+      const FrameTally tally = factors_.frame(entry.owner, r.keyframe);
+      r.frame_all = tally.all();
+      r.frame_removed = tally.culled;
+    }
     try {
       r.d2 = squaredWhitenedResidual(*entry.factor, states_);
     } catch (const std::exception&) {
@@ -422,7 +433,33 @@ int GraphManager::cull(WindowRecord& record, double& largest_judged_d2) {
     removeActiveFactor(id, FactorExit::kCulled);
     ++removed;
   }
-  record.degraded = decision.degraded;
+  // Degraded frames: a pair without a sensor stands for every sensor of its modality with a
+  // factor on the keyframe in the policy's input; each pair once, in (modality, keyframe, sensor)
+  // order; a frame degraded in an earlier window is not reported again.
+  std::set<DegradedPair> degraded;
+  for (const DegradedPair& pair : decision.degraded) {
+    if (!pair.sensor.empty()) {
+      degraded.insert(pair);
+      continue;
+    }
+    for (const FactorResidual& r : input) {
+      if (r.modality == pair.modality && r.keyframe == pair.keyframe && r.sensor != kKernelOwner) {
+        degraded.insert(DegradedPair{pair.modality, pair.keyframe, r.sensor});
+      }
+    }
+  }
+  for (const DegradedPair& pair : degraded) {
+    if (pair.keyframe == kNoKeyframe || !keyframes_.find(pair.keyframe)) {
+      warn("the policy declared a frame on keyframe " + std::to_string(pair.keyframe) +
+           ", which is not in the window: ignored");
+      continue;
+    }
+    if (!degraded_.insert({pair.keyframe, pair.sensor}).second) continue;
+    record.degraded.push_back(pair);
+    debug("window " + std::to_string(window_index_) + ": frame of '" + pair.sensor +
+          "' (modality '" + std::string(1, pair.modality) + "') on keyframe " +
+          std::to_string(pair.keyframe) + " declared degraded");
+  }
   for (const FactorResidual& r : input) {
     if (r.modality == modality::kImu || r.modality == modality::kPrior) continue;
     if (factors_.find(r.id) != nullptr) largest_judged_d2 = std::max(largest_judged_d2, r.d2);
@@ -435,24 +472,58 @@ void GraphManager::countFactors(std::map<Modality, int>& counts) const {
   for (const auto& [id, entry] : factors_.active()) ++counts[entry.factor->modality()];
 }
 
+void GraphManager::noteMeasurement(const std::string& sensor, Timestamp stamp) {
+  for (Sensor& s : sensors_) {
+    if (s.name == sensor) {
+      s.period.add(stamp);
+      return;
+    }
+  }
+}
+
+Timestamp GraphManager::expectedGap(const std::string& sensor) const {
+  for (const Sensor& s : sensors_) {
+    if (s.name != sensor) continue;
+    Timestamp declared = 0;
+    try {
+      declared = callPlugin(sensorPath(s.name), "expectedGap()", [&] { return s.plugin->expectedGap(); });
+    } catch (const std::exception&) {
+      declared = 0;
+    }
+    if (declared > 0) return declared;
+    return s.period.median() + s.period.median() / 2;
+  }
+  return 0;
+}
+
 std::string GraphManager::topologyOfNewest() const {
   if (keyframes_.empty()) return "";
-  const KeyframeId newest = keyframes_.newest().id;
-  const std::string pose = state_names::navPose(newest);
-  const std::string speed_bias = state_names::navSpeedBias(newest);
-  std::set<Modality> active;
+  const Timestamp newest = keyframes_.newest().stamp;
+  // Per sensor, the newest time of its surviving factors: a factor's keyframe, or else the
+  // newest keyframe whose nav blocks it touches.
+  std::map<std::string, Timestamp> latest;
   for (const auto& [id, entry] : factors_.active()) {
-    const Modality m = entry.factor->modality();
-    if (m == modality::kPrior || active.count(m)) continue;
-    if (std::find(failed_modalities_.begin(), failed_modalities_.end(), m) !=
-        failed_modalities_.end()) {
-      continue;
+    if (entry.owner == kKernelOwner || entry.factor->modality() == modality::kPrior) continue;
+    Timestamp at = std::numeric_limits<Timestamp>::min();
+    if (entry.factor->keyframe() != kNoKeyframe) {
+      if (const auto kf = keyframes_.find(entry.factor->keyframe())) at = kf->stamp;
+    } else {
+      for (const std::string& b : entry.factor->blocks()) {
+        if (!startsWith(b, "nav/")) continue;
+        const BlockInfo* info = states_.info(b);
+        if (info == nullptr) continue;
+        if (const auto kf = keyframes_.find(info->anchor)) at = std::max(at, kf->stamp);
+      }
     }
-    bool on_newest = entry.factor->keyframe() == newest;
-    for (const std::string& b : entry.factor->blocks()) {
-      on_newest = on_newest || b == pose || b == speed_bias;
-    }
-    if (on_newest) active.insert(m);
+    auto [it, inserted] = latest.emplace(entry.owner, at);
+    if (!inserted) it->second = std::max(it->second, at);
+  }
+  std::set<Modality> active;
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    const auto it = latest.find(s.name);
+    if (it == latest.end() || it->second == std::numeric_limits<Timestamp>::min()) continue;
+    if (it->second >= newest - expectedGap(s.name)) active.insert(s.modality);
   }
   return topologyString(active);
 }
@@ -646,6 +717,11 @@ void GraphManager::marginalizeOldest(WindowResult& result) {
   for (const std::string& b : leaving_blocks) removeBlock(b);
   if (prior) addFactor(kKernelOwner, prior);
   factors_.forgetCulledUpTo(leaving.id);
+  degraded_.erase(degraded_.begin(), degraded_.lower_bound({leaving.id + 1, std::string()}));
+}
+
+bool GraphManager::isDegraded(const std::string& sensor, KeyframeId keyframe) const {
+  return degraded_.count({keyframe, sensor}) != 0;
 }
 
 WindowResult GraphManager::solveWindow() {
@@ -715,7 +791,24 @@ WindowResult GraphManager::solveWindow() {
 
 // --- world frame ---
 
-bool GraphManager::transformWorld(const Pose& T_new_old) {
+bool GraphManager::declareWorldEnu(const GeodeticPoint& enu_origin) {
+  if (world_.enu) {
+    const bool same = std::abs(world_.origin.lat_deg - enu_origin.lat_deg) < 1e-9 &&
+                      std::abs(world_.origin.lon_deg - enu_origin.lon_deg) < 1e-9 &&
+                      std::abs(world_.origin.h_m - enu_origin.h_m) < 1e-6;
+    return same;
+  }
+  world_.enu = true;
+  world_.origin = enu_origin;
+  return true;
+}
+
+bool GraphManager::transformWorld(const Pose& T_new_old, const GeodeticPoint& enu_origin) {
+  if (world_.enu) {
+    warn("transformWorld: refused, the world is ENU already (it is aligned once; a later "
+         "receiver joins it)");
+    return false;
+  }
   const Eigen::Quaterniond q = T_new_old.q.normalized();
   if (!T_new_old.p.allFinite() || !q.coeffs().allFinite()) return false;
   const Eigen::Matrix3d R = q.toRotationMatrix();
@@ -723,13 +816,16 @@ bool GraphManager::transformWorld(const Pose& T_new_old) {
     warn("transformWorld: refused a rotation that is not about the vertical axis");
     return false;
   }
+  // A plugin's prior on a navigation block is anchored in the old frame; priors that touch no
+  // navigation block (calibration, time-offset random walks, feature depths) do not depend on it.
   for (const auto& [id, entry] : factors_.active()) {
-    if (entry.owner != kKernelOwner && entry.factor->modality() == modality::kPrior &&
-        entry.factor->keyframe() != kNoKeyframe) {
-      debug("transformWorld: refused while '" + entry.owner + "'s prior on keyframe " +
-            std::to_string(entry.factor->keyframe()) +
-            " is in the window (anchored in the old frame); possible once it is marginalised");
-      return false;
+    if (entry.owner == kKernelOwner || entry.factor->modality() != modality::kPrior) continue;
+    for (const std::string& b : entry.factor->blocks()) {
+      if (startsWith(b, "nav/")) {
+        debug("transformWorld: refused while '" + entry.owner + "'s prior on '" + b +
+              "' is in the window (anchored in the old frame); possible once it is marginalised");
+        return false;
+      }
     }
   }
   const Pose T(T_new_old.p, q);
@@ -750,6 +846,16 @@ bool GraphManager::transformWorld(const Pose& T_new_old) {
     addFactor(kKernelOwner, replaced);
   }
   world_transforms_.push_back(T);
+  world_.enu = true;
+  world_.origin = enu_origin;
+  for (const Sensor& s : sensors_) {
+    if (failed_.count(s.name)) continue;
+    try {
+      callPlugin(sensorPath(s.name), "onWorldTransform()", [&] { s.plugin->onWorldTransform(T); });
+    } catch (const std::exception& e) {
+      fail(s.name, s.modality, e.what());
+    }
+  }
   return true;
 }
 

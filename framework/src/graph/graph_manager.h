@@ -11,6 +11,7 @@
 #include "graph/graph_options.h"
 #include "graph/keyframe_set.h"
 #include "graph/marginalization_prior.h"
+#include "graph/measurement_period.h"
 #include "output/window_record.h"
 #include "vilog/elastic_policy.h"
 #include "vilog/graph_access.h"
@@ -55,10 +56,12 @@ struct WindowResult {
 /// a sensor can pick the keyframe it re-anchors at (keyframes()[1]). A block named both for
 /// marginalisation and re-anchoring is marginalised (the re-anchoring is refused, logged).
 ///
-/// Per window (WindowRecord): the topology of the newest keyframe (modalities with an active
-/// factor whose keyframe() is the newest or that touches its nav blocks; failed modalities
-/// and the prior excluded), factors per modality before/after culling (every active factor
-/// of the window), the policy's degraded pairs, the failed modalities, the wall time of the
+/// Per window (WindowRecord): the active topology (the modality letters of the sensors that are
+/// active: a sensor is active while it has a surviving factor on a keyframe no older than its
+/// expectedGap() before the newest keyframe — a factor on no keyframe counts at the newest
+/// keyframe whose nav blocks it touches; failed sensors and the prior excluded), factors per modality before/after culling (every active factor
+/// of the window), the frames the policy declared degraded in this window (sticky: that sensor's later factors on
+/// that keyframe are refused, isDegraded()), the failed modalities, the wall time of the
 /// whole of solveWindow(), the newest keyframe's pose, the sensors' report(), and the rank and
 /// smallest eigenvalue of Λ_θ (eq. 18: the Schur complement of the linearised window onto
 /// its active `calib/...` blocks; features eliminated one by one first) or rank -1.
@@ -88,8 +91,12 @@ class GraphManager final : public vilog::GraphAccess {
     return keyframes_.find(id);
   }
   bool isActive(FactorId id) const override { return factors_.isActive(id); }
-  /// Refuses (false) a rotation that is not about z (by more than 1e-9 rad), or a non-finite T.
-  bool transformWorld(const Pose& T_new_old) override;
+  bool isDegraded(const std::string& sensor, KeyframeId keyframe) const override;
+  WorldFrame worldFrame() const override { return world_; }
+  /// See GraphAccess: refused once the world is ENU, for a rotation not about z (by more than
+  /// 1e-9 rad), a non-finite T, or while a plugin's prior on a nav block is in the window.
+  bool transformWorld(const Pose& T_new_old, const GeodeticPoint& enu_origin) override;
+  bool declareWorldEnu(const GeodeticPoint& enu_origin) override;
 
   /// The world-frame changes accepted since the last call (oldest first), for the outputs:
   /// poses written before a change are re-expressed so that the whole trajectory is in one frame.
@@ -113,6 +120,12 @@ class GraphManager final : public vilog::GraphAccess {
   bool hasPendingKeyframes() const;
   /// Solves one window (see the class comment) and returns its record.
   WindowResult solveWindow();
+  /// A measurement of `sensor` stamped `stamp` was handed to it (the run loop): its period
+  /// feeds the sensor's default expected gap (SensorPlugin::expectedGap).
+  void noteMeasurement(const std::string& sensor, Timestamp stamp);
+  /// The gap a sensor may be silent before the newest keyframe and still be active: its
+  /// plugin's expectedGap(), or 1.5 × its measured period (0 before two measurements).
+  Timestamp expectedGap(const std::string& sensor) const;
   /// Marks a sensor failed for the coming window (its consume() threw, say), with the reason.
   void markFailed(const std::string& sensor, const std::string& reason);
 
@@ -144,6 +157,7 @@ class GraphManager final : public vilog::GraphAccess {
     std::string name;
     std::shared_ptr<SensorPlugin> plugin;
     Modality modality = 0;
+    MeasurementPeriod period;
   };
 
   KeyframeId createKeyframe(Timestamp t);
@@ -189,6 +203,9 @@ class GraphManager final : public vilog::GraphAccess {
   std::set<std::string> failed_;
   std::vector<Modality> failed_modalities_;
   std::vector<Pose> world_transforms_;
+  WorldFrame world_;
+  // Frames declared degraded (keyframe, sensor), kept until the keyframe leaves the window.
+  std::set<std::pair<KeyframeId, std::string>> degraded_;
 };
 
 }  // namespace vilog::kernel

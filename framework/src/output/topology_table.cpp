@@ -70,7 +70,8 @@ void TopologyTable::add(const WindowRecord& record) {
   std::string degraded;
   for (const DegradedPair& pair : record.degraded) {
     if (!degraded.empty()) degraded += ';';
-    degraded += std::string(1, pair.modality) + '@' + std::to_string(pair.keyframe);
+    degraded += std::string(1, pair.modality) + ':' + pair.sensor + '@' +
+                std::to_string(pair.keyframe);
   }
   std::string failed;
   for (const Modality m : record.failed) {

@@ -15,8 +15,9 @@ namespace vilog::kernel {
 /// the plugin-defined letters present in the first window's counts (in letter order); a count
 /// that is absent is 0. A letter first seen in a later window cannot get a column in a streamed
 /// file: it goes into `other_factors` as "X:before/after" items joined with ';'. `degraded` is
-/// the policy's (modality, keyframe) pairs as "M@kf" (keyframe number) joined with ';', in the
-/// policy's order; `failed` the letters of the modalities whose plugin threw, joined with ';'.
+/// the frames declared degraded in that window as "M:sensor@kf" (modality letter, sensor
+/// instance, keyframe number; e.g. "V:cam0@12") joined with ';', in (modality, keyframe, sensor)
+/// order; `failed` the letters of the modalities whose plugin threw, joined with ';'.
 class TopologyTable {
  public:
   /// Opens (truncates) the file; throws vilog::InputError when it cannot.

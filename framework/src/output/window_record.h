@@ -21,11 +21,12 @@ struct KeyframeEstimate {
 /// What the graph manager records of one solved window (DESIGN.md, graph manager): the inputs
 /// of topology.csv, timing.csv, calibration.csv and trajectory_realtime.tum.
 ///   topology          active modality letters in canonical order L, V, I, G, then others
-///                     ("LVIG", "VI", "I"); a modality is active when at least one of its
-///                     factors on the newest keyframe survived.
+///                     ("LVIG", "VI", "I"); a modality is active when one of its sensors has a
+///                     surviving factor within that sensor's expected gap before the newest
+///                     keyframe (GraphManager::topologyOfNewest).
 ///   factors_before / factors_after  per modality letter, in the window, before and after the
 ///                     policy's culling.
-///   degraded          the (modality, keyframe) pairs the policy declared degraded.
+///   degraded          the frames (modality, keyframe, sensor) declared degraded in this window.
 ///   failed            modalities whose plugin threw in this window.
 ///   backend_ms        the window's solve time (both stages, policy, marginalisation).
 ///   newest            the newest keyframe's estimate after the solve (the realtime output).

@@ -114,6 +114,7 @@ EstimatorTotals EstimatorRun::execute() {
     }
     SensorInstance& sensor = run_.sensors[it->second];
     const std::shared_ptr<SensorPlugin> plugin = sensor.plugin;
+    graph_->noteMeasurement(sensor.node.instance, stamp);
     try {
       callPlugin(sensor.node.path, "consume()", [&] { plugin->consume(measurement.data); });
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "vilog/export.h"
@@ -8,6 +9,7 @@
 #include "vilog/ids.h"
 #include "vilog/pose.h"
 #include "vilog/time.h"
+#include "vilog/world_frame.h"
 
 namespace vilog {
 
@@ -38,17 +40,36 @@ class VILOG_API GraphAccess {
   /// Whether a factor is still in the graph (false once culled, retired or marginalised).
   virtual bool isActive(FactorId id) const = 0;
 
-  /// Re-expresses the whole estimate in a new world frame: x_new = T_new_old · x_old for every
-  /// keyframe's pose and velocity, and the marginalisation prior's linearisation point and
-  /// Jacobian rotated with them, so nothing jumps and nothing is re-initialised. For the GNSS
-  /// plugin's one-time heading alignment (the IMU's gravity-aligned frame has an unobservable
-  /// yaw until the platform moves). Only yaw rotations and translations keep gravity along z:
-  /// anything else is refused (false). Refused too while a plugin's prior (modality 'P') on a
-  /// keyframe is in the window (the IMU's initial prior): it is anchored in the old frame and
-  /// the kernel cannot re-express a plugin's factor; once that keyframe is marginalised the
-  /// prior is part of the marginalisation prior, which is re-expressed. Priors on no keyframe
-  /// (calibration, e.g. a lever arm in the body frame) do not depend on the world frame.
-  virtual bool transformWorld(const Pose& T_new_old) = 0;
+  /// Whether `sensor`'s frame on `keyframe` was declared degraded by the policy (in this or an
+  /// earlier window). A degraded frame stays degraded: the kernel refuses that sensor's later
+  /// factors on that keyframe, so a plugin need not offer them.
+  virtual bool isDegraded(const std::string& sensor, KeyframeId keyframe) const = 0;
+
+  /// What the world frame is now (gravity-aligned from the IMU's start, or ENU at an origin).
+  virtual WorldFrame worldFrame() const = 0;
+
+  /// Re-expresses the whole estimate in local ENU at `enu_origin`: x_new = T_new_old · x_old for
+  /// every keyframe's pose and velocity, and the marginalisation prior's linearisation point and
+  /// Jacobian rotated with them, so nothing jumps and nothing is re-initialised; then every
+  /// sensor's onWorldTransform(T_new_old) is called (before any later emit), so that a plugin
+  /// re-expresses what it keeps in world coordinates. For a GNSS receiver's one-time heading
+  /// alignment (the IMU's gravity-aligned frame has an unobservable yaw until the platform
+  /// moves). Refused (false, nothing changed):
+  ///   - when the world is ENU already (it is aligned once: join it through worldFrame());
+  ///   - a rotation that is not about z (by more than 1e-9 rad; only yaw and translation keep
+  ///     gravity along z), or a non-finite transform;
+  ///   - while a plugin's prior (modality 'P', not the kernel's) on a navigation block is in the
+  ///     window (the IMU's initial prior): it is anchored in the old frame and the kernel cannot
+  ///     re-express a plugin's factor; once that keyframe is marginalised the prior is part of
+  ///     the marginalisation prior, which is re-expressed. Priors that touch no navigation block
+  ///     (a lever arm in the body frame, a random walk between two time offsets, a feature's
+  ///     depth) do not depend on the world frame and never block it.
+  virtual bool transformWorld(const Pose& T_new_old, const GeodeticPoint& enu_origin) = 0;
+
+  /// Declares that the world is ENU at `enu_origin` already, moving nothing (a receiver told
+  /// that the estimator's start is in ENU: `align_heading: false`). False when the world is ENU
+  /// at another origin already (it keeps that one).
+  virtual bool declareWorldEnu(const GeodeticPoint& enu_origin) = 0;
 };
 
 /// The unit of change a sensor hands the graph once a window: its new factors, and the factors

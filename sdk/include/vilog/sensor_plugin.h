@@ -8,6 +8,7 @@
 #include "vilog/logger.h"
 #include "vilog/measurements/measurement.h"
 #include "vilog/plugin.h"
+#include "vilog/pose.h"
 #include "vilog/service.h"
 #include "vilog/state_registry.h"
 
@@ -36,7 +37,7 @@ struct ReportValue {
 ///   services); then, interleaved in time order: consume() for each of its measurements,
 ///   onKeyframe() for every new keyframe (whoever asked for it), emit() once a window when every
 ///   active sensor is readyUntil() the newest keyframe, onMarginalize() when the oldest
-///   keyframe leaves; report() after each window.
+///   keyframe leaves; report() after each window; onWorldTransform() when the world frame changes.
 /// Exceptions thrown while running mark the modality failed for that window; the others go on.
 class VILOG_API SensorPlugin : public Plugin {
  public:
@@ -55,6 +56,19 @@ class VILOG_API SensorPlugin : public Plugin {
   /// Everything this sensor will ever say about times up to the returned one (IMU clock) has
   /// been consumed: a window whose newest keyframe is at or before it can be solved.
   virtual Timestamp readyUntil() const = 0;
+
+  /// How long this sensor may be silent before the newest keyframe and still count as active in
+  /// a window's topology (DESIGN.md, graph manager): a sensor is active while it has a surviving
+  /// factor on a keyframe no older than this before the newest keyframe. 0 (the default): 1.5 ×
+  /// the sensor's measurement period as the kernel measures it (the median spacing of the stamps
+  /// it consumed), so a 1 Hz GNSS stays active between its fixes under 10 Hz keyframes.
+  virtual Timestamp expectedGap() const { return 0; }
+
+  /// The world frame changed (GraphAccess::transformWorld: the GNSS heading alignment): x_new =
+  /// T_new_old · x_old. Called once per change, before the next emit(), on every sensor (the one
+  /// that asked included). Re-express whatever is kept in world coordinates (a block, a cached
+  /// position); what lives in a keyframe's or the body frame is untouched by a world change.
+  virtual void onWorldTransform(const Pose& T_new_old) {}
 
   /// A keyframe was created at `stamp`.
   virtual void onKeyframe(const KeyframeInfo& keyframe) {}

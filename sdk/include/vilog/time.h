@@ -12,6 +12,8 @@ using Timestamp = std::int64_t;
 
 /// "No limit": what readyUntil() returns for a sensor with nothing pending.
 inline constexpr Timestamp kTimestampMax = INT64_MAX;
+/// "Nothing yet": e.g. ImuPropagation::coveredUntil() before the first sample.
+inline constexpr Timestamp kTimestampMin = INT64_MIN;
 
 /// Nanoseconds to seconds (solver variables and files are in seconds).
 inline double toSeconds(Timestamp t) { return static_cast<double>(t) * 1e-9; }

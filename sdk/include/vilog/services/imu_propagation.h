@@ -1,4 +1,6 @@
 #pragma once
+#include <cstddef>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -42,6 +44,10 @@ struct PreintegratedDelta {
 
 /// Offered by the IMU plugin: propagation from the window's current estimate, for LiDAR
 /// de-skewing, time-offset compensation and high-rate output.
+///
+/// Thread safety: none. The kernel calls every plugin from the run loop's one thread; a plugin
+/// that uses the service from a thread of its own must serialise its calls (the IMU plugin keeps
+/// a propagation cache that the const calls update).
 class VILOG_API ImuPropagation : public Service {
  public:
   ~ImuPropagation() override;
@@ -52,6 +58,22 @@ class VILOG_API ImuPropagation : public Service {
   /// first keyframe exists: from the IMU plugin's initial state). False when `t` is outside what
   /// the IMU data covers or the IMU is not initialised yet (e.g. the static start is not over).
   virtual bool navStateAt(Timestamp t, NavSample& out) const = 0;
+
+  /// The states at `count` non-decreasing stamps (a sweep's column times) in one pass over the
+  /// IMU data, each as navStateAt() would give it, without redoing the pre-integration per
+  /// stamp. Returns how many leading stamps were answered: `count` when all were; a stamp that
+  /// navStateAt() would refuse (beyond coveredUntil(), before the initial state) ends the pass,
+  /// and out[i] for i >= the returned number is left as it was. Stamps that go back are refused
+  /// at that point too. The default asks navStateAt() stamp by stamp; the IMU plugin overrides it
+  /// with one pass.
+  virtual std::size_t navStatesAt(const Timestamp* stamps, std::size_t count,
+                                  NavSample* out) const;
+
+  /// The newest time propagation can answer: the stamp of the newest IMU sample consumed
+  /// (kTimestampMin before the first one, or while the IMU is not initialised). A consumer
+  /// waits until this reaches the end of what it needs (a LiDAR sweep is stamped at its start:
+  /// no IMU covers it when it arrives) and says so through its readyUntil().
+  virtual Timestamp coveredUntil() const = 0;
 
   /// Pre-integrated deltas between t0 < t1 at the current bias estimate. False when the IMU
   /// data does not cover [t0, t1].
