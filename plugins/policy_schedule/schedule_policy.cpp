@@ -180,7 +180,7 @@ PolicyDecision SchedulePolicy::decide(const std::vector<FactorResidual>& factors
   }
 
   PolicyDecision decision;
-  std::set<std::pair<Modality, KeyframeId>> degraded;  // ordered: deterministic output
+  std::set<DegradedPair> degraded;  // ordered: deterministic output
   for (const FactorResidual& f : factors) {
     if (f.modality == modality::kImu || f.modality == modality::kPrior) continue;
     const bool disabled = std::any_of(absolute.begin(), absolute.end(), [&f](const Span& s) {
@@ -188,12 +188,12 @@ PolicyDecision SchedulePolicy::decide(const std::vector<FactorResidual>& factors
     });
     if (!disabled) continue;
     decision.remove.push_back(f.id);
-    degraded.insert({f.modality, f.keyframe});
+    degraded.insert(DegradedPair{f.modality, f.keyframe, f.sensor});
   }
   std::sort(decision.remove.begin(), decision.remove.end());
   decision.remove.erase(std::unique(decision.remove.begin(), decision.remove.end()),
                         decision.remove.end());
-  for (const auto& [m, kf] : degraded) decision.degraded.push_back({m, kf});
+  decision.degraded.assign(degraded.begin(), degraded.end());
   return decision;
 }
 

@@ -23,6 +23,11 @@ vilog_add_test(test_elastic SOURCES elastic_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_elastic vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                  vilog_plugin_chi2 vilog_plugin_keep_all)
 
+# The active topology under fast keyframes (no flicker between 1 Hz fixes; I in an outage).
+vilog_add_test(test_topology SOURCES topology_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_topology vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
+                 vilog_plugin_chi2)
+
 # The I topology from the static start (its drift with the zero-velocity/zero-rotation updates).
 vilog_add_test(test_imu_only SOURCES imu_only_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_chi2)

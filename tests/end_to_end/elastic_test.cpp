@@ -33,17 +33,6 @@ namespace fs = std::filesystem;
 
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
-// Stamps of the fixes of a GNSS stream file (`stamp_ns,...` after the header).
-std::vector<std::int64_t> readFixStamps(const fs::path& p) {
-  std::vector<std::int64_t> stamps;
-  const std::vector<std::string> lines = readLines(p);
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    if (lines[i].empty() || lines[i][0] == '#') continue;
-    stamps.push_back(std::stoll(splitCsv(lines[i]).at(0)));
-  }
-  return stamps;
-}
-
 // Stamps of the simulator's multipath outliers of `sensor` (gnss_outliers.csv:
 // `# sensor,stamp_ns,stamp_s,offset_e_m,offset_n_m,offset_u_m`).
 std::set<std::int64_t> readOutlierStamps(const fs::path& p, const std::string& sensor) {
@@ -52,20 +41,6 @@ std::set<std::int64_t> readOutlierStamps(const fs::path& p, const std::string& s
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> f = splitCsv(line);
     if (f.size() >= 2 && f[0] == sensor) stamps.insert(std::stoll(f[1]));
-  }
-  return stamps;
-}
-
-// Keyframe stamps of the GNSS factors the graph culled, from the `-v` log lines
-// `window W: culled factor F of 'gnss0' (modality 'G', keyframe K at t = S s, D = ..., dim 3)`.
-// A GNSS factor sits on a keyframe at its fix's time, so S is the fix stamp.
-std::set<std::int64_t> culledGnssStamps(const std::string& log, const std::string& sensor) {
-  static const std::regex kCulled(
-      R"(culled factor [0-9]+ of '([^']+)' \(modality 'G', keyframe [0-9]+ at t = ([0-9.]+) s)");
-  std::set<std::int64_t> stamps;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), kCulled);
-       it != std::sregex_iterator(); ++it) {
-    if ((*it)[1] == sensor) stamps.insert(secondsTextToNs((*it)[2]));
   }
   return stamps;
 }

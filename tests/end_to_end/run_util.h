@@ -10,6 +10,8 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -113,6 +115,31 @@ inline std::optional<Eigen::Vector3d> truthAt(const std::vector<TumPose>& truth,
 inline double positionError(const std::vector<TumPose>& truth, const TumPose& pose) {
   const std::optional<Eigen::Vector3d> p = truthAt(truth, pose.stamp_ns);
   return p ? (pose.p_w_b - *p).norm() : std::nan("");
+}
+
+// Stamps of the fixes of a GNSS stream file (`stamp_ns,...` after the header).
+inline std::vector<std::int64_t> readFixStamps(const fs::path& p) {
+  std::vector<std::int64_t> stamps;
+  const std::vector<std::string> lines = readLines(p);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty() || lines[i][0] == '#') continue;
+    stamps.push_back(std::stoll(splitCsv(lines[i]).at(0)));
+  }
+  return stamps;
+}
+
+// Keyframe stamps of the GNSS factors the graph culled, from the `-v` log lines
+// `window W: culled factor F of 'gnss0' (modality 'G', keyframe K at t = S s, D = ..., dim 3)`.
+// A GNSS factor sits on a keyframe at its fix's time, so S is the fix stamp.
+inline std::set<std::int64_t> culledGnssStamps(const std::string& log, const std::string& sensor) {
+  static const std::regex kCulled(
+      R"(culled factor [0-9]+ of '([^']+)' \(modality 'G', keyframe [0-9]+ at t = ([0-9.]+) s)");
+  std::set<std::int64_t> stamps;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), kCulled);
+       it != std::sregex_iterator(); ++it) {
+    if ((*it)[1] == sensor) stamps.insert(secondsTextToNs((*it)[2]));
+  }
+  return stamps;
 }
 
 }  // namespace vilog::e2e

@@ -7,9 +7,11 @@ vilog_add_test(test_policies
     keep_all_policy_test.cpp
     schedule_policy_test.cpp
     policy_plugins_load_test.cpp
+    chi2_in_graph_test.cpp
+    chain_policy_test.cpp
     ${VILOG_POLICY_PLUGIN_DIR}/policy_chi2/chi2_policy.cpp
     ${VILOG_POLICY_PLUGIN_DIR}/policy_keep_all/keep_all_policy.cpp
     ${VILOG_POLICY_PLUGIN_DIR}/policy_schedule/schedule_policy.cpp
-  LIBRARIES vilog_sdk Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
+  LIBRARIES vilog_sdk vilog_conformance Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
 target_include_directories(test_policies PRIVATE ${VILOG_POLICY_PLUGIN_DIR})
 add_dependencies(test_policies vilog_plugin_chi2 vilog_plugin_keep_all vilog_plugin_schedule)

@@ -398,3 +398,60 @@ TEST(ChiSquarePolicy, ValidatedDefaultsConfigureThePolicy) {
 
 }  // namespace
 }  // namespace vilog::policies
+
+// Algorithm 1's > 50 % rule counts N^all, the factors culled in earlier windows included: the
+// kernel passes each frame's tallies (frame_all, frame_removed) with its factors.
+namespace vilog::policies {
+namespace {
+
+FactorResidual frameFactor(FactorId id, const std::string& sensor, KeyframeId kf, double d2,
+                           int frame_all, int frame_removed) {
+  FactorResidual f = factor(id, 'V', kf, 2, d2);
+  f.sensor = sensor;
+  f.frame_all = frame_all;
+  f.frame_removed = frame_removed;
+  return f;
+}
+
+TEST(ChiSquarePolicyFrames, AFrameThatLost40PercentAndThenAThirdOfTheRestIsDegraded) {
+  ChiSquarePolicy policy = configured("{}");
+  const double reject = 2.0 * kTable099[2];
+  const double keep = 0.5 * kTable099[2];
+  // Window 1: 10 factors, 4 rejected (40 %): those 4 go, the frame stays.
+  std::vector<FactorResidual> first;
+  for (FactorId id = 1; id <= 10; ++id) first.push_back(frameFactor(id, "cam0", 3, id <= 4 ? reject : keep, 10, 0));
+  PolicyDecision d = policy.decide(first, {});
+  EXPECT_EQ(d.remove, (Ids{1, 2, 3, 4}));
+  EXPECT_TRUE(d.degraded.empty());
+  // Window 2: the 6 survivors, 2 of them rejected: 6 of N^all = 10 removed (60 %): all go and
+  // (V, 3, cam0) is degraded, although 2 of 6 is only a third of what the window shows.
+  std::vector<FactorResidual> second;
+  for (FactorId id = 5; id <= 10; ++id) second.push_back(frameFactor(id, "cam0", 3, id <= 6 ? reject : keep, 10, 4));
+  d = policy.decide(second, {});
+  EXPECT_EQ(d.remove, (Ids{5, 6, 7, 8, 9, 10}));
+  ASSERT_EQ(d.degraded.size(), 1u);
+  EXPECT_EQ(d.degraded[0], (DegradedPair{'V', 3, "cam0"}));
+  // Without the tallies (a policy input that lacks them) the window's factors are N^all.
+  for (FactorResidual& f : second) f.frame_all = f.frame_removed = 0;
+  d = policy.decide(second, {});
+  EXPECT_EQ(d.remove, (Ids{5, 6}));
+  EXPECT_TRUE(d.degraded.empty());
+}
+
+TEST(ChiSquarePolicyFrames, TwoCamerasOnOneKeyframeAreTwoFrames) {
+  ChiSquarePolicy policy = configured("{}");
+  const double reject = 2.0 * kTable099[2];
+  const double keep = 0.5 * kTable099[2];
+  std::vector<FactorResidual> factors;
+  // cam0: 3 of 4 rejected (degraded, all go); cam1: 1 of 4 (only that one goes). Judged as one
+  // group of 8 (4 of 8 = 50 %), neither would be degraded.
+  for (FactorId id = 1; id <= 4; ++id) factors.push_back(frameFactor(id, "cam0", 2, id <= 3 ? reject : keep, 4, 0));
+  for (FactorId id = 11; id <= 14; ++id) factors.push_back(frameFactor(id, "cam1", 2, id == 11 ? reject : keep, 4, 0));
+  const PolicyDecision d = policy.decide(factors, {});
+  EXPECT_EQ(d.remove, (Ids{1, 2, 3, 4, 11}));
+  ASSERT_EQ(d.degraded.size(), 1u);
+  EXPECT_EQ(d.degraded[0], (DegradedPair{'V', 2, "cam0"}));
+}
+
+}  // namespace
+}  // namespace vilog::policies

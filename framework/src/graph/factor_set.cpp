@@ -3,11 +3,20 @@
 #include <stdexcept>
 
 namespace vilog::kernel {
+namespace {
+
+// A frame counts the factors a policy judges: not the IMU's, not priors, and only on a keyframe.
+bool isJudged(const Factor& f) {
+  return f.keyframe() != kNoKeyframe && f.modality() != modality::kImu &&
+         f.modality() != modality::kPrior;
+}
+
+}  // namespace
 
 FactorId FactorSet::add(std::shared_ptr<const Factor> factor, std::string owner,
                         ceres::internal::ResidualBlock* residual_block) {
   const FactorId id = next_id_++;
-  if (factor->keyframe() != kNoKeyframe) ++frames_[{factor->keyframe(), owner}].active;
+  if (isJudged(*factor)) ++frames_[{factor->keyframe(), owner}].active;
   active_.emplace(id, FactorEntry{id, std::move(factor), std::move(owner), residual_block});
   return id;
 }
@@ -21,7 +30,7 @@ FactorEntry FactorSet::remove(FactorId id, FactorExit why) {
   active_.erase(it);
   const KeyframeId keyframe = entry.factor->keyframe();
   if (why == FactorExit::kCulled) culled_.emplace(keyframe, entry.factor);
-  if (keyframe != kNoKeyframe) {
+  if (isJudged(*entry.factor)) {
     const auto frame = frames_.find({keyframe, entry.owner});
     if (frame != frames_.end()) {
       --frame->second.active;

@@ -26,8 +26,8 @@ struct FactorEntry {
   ceres::internal::ResidualBlock* residual_block = nullptr;
 };
 
-/// One frame's tally (a frame: one sensor's factors on one keyframe): its active factors and
-/// those culled so far. N^all = active + culled (a factor its plugin retired, e.g. replaced by a
+/// One frame's tally (a frame: one sensor's judged factors on one keyframe — IMU factors and
+/// priors are never judged and not counted): its active factors and those culled so far. N^all = active + culled (a factor its plugin retired, e.g. replaced by a
 /// re-association, no longer counts; its replacement does).
 struct FrameTally {
   int active = 0;

@@ -3,9 +3,11 @@
 #include <filesystem>
 
 #include "config/config_loader.h"
+#include "config/key_path.h"
 #include "config/set_override.h"
 #include "plugin_host/plugin_call.h"
 #include "plugin_host/plugin_search_path.h"
+#include "policy/chain_policy.h"
 #include "vilog/errors.h"
 
 namespace vilog::kernel {
@@ -29,10 +31,9 @@ std::shared_ptr<T> createNamed(const RunAssembly& run, const PluginNode& node) {
   }
 }
 
-// Validates a plugin's own parameters, configures it, and puts the validated node into the
-// effective config.
-void configureNamed(RunAssembly& run, Plugin& plugin, const PluginNode& node,
-                    YAML::Node effective_slot_parent, const std::string& slot) {
+// Validates a plugin's own parameters, configures it, and returns the node the effective config
+// shows for it.
+YAML::Node configurePlugin(RunAssembly& run, Plugin& plugin, const PluginNode& node) {
   const ParamSchema schema = callPlugin(node.path, "parameters()", [&] {
     return plugin.parameters();
   });
@@ -45,7 +46,58 @@ void configureNamed(RunAssembly& run, Plugin& plugin, const PluginNode& node,
   } catch (const ConfigError& e) {
     throw run.document.withLocation(e);
   }
-  effective_slot_parent[slot] = joinPluginNode(node, params);
+  return joinPluginNode(node, params);
+}
+
+// The same, with the validated node put into the effective config at parent[slot].
+void configureNamed(RunAssembly& run, Plugin& plugin, const PluginNode& node,
+                    YAML::Node effective_slot_parent, const std::string& slot) {
+  effective_slot_parent[slot] = configurePlugin(run, plugin, node);
+}
+
+// `policy: {plugin: chain, stages: [...]}`: the kernel's ChainPolicy over stages loaded by the
+// plugin host, each validated and configured under its own key path `policy.stages[i]`.
+std::shared_ptr<ElasticPolicy> assembleChain(RunAssembly& run, const PluginNode& node) {
+  const std::string stages_path = joinKeyPath(node.path, "stages");
+  for (YAML::const_iterator it = node.params.begin(); it != node.params.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key != "stages") {
+      throw run.document.withLocation(ConfigError(
+          joinKeyPath(node.path, key), "unknown key (the chain policy takes only `stages`)"));
+    }
+  }
+  const YAML::Node stages = node.params["stages"];
+  if (!stages.IsDefined()) {
+    throw run.document.withLocation(ConfigError(
+        stages_path, "missing required key (a list of policies: [{plugin: ...}, ...])"));
+  }
+  if (!stages.IsSequence() || stages.size() == 0) {
+    throw run.document.withLocation(
+        ConfigError(stages_path, "expected a non-empty list of policies ({plugin: NAME, ...})"));
+  }
+  std::vector<ChainPolicy::Stage> built;
+  YAML::Node effective_stages(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const std::string path = itemKeyPath(stages_path, i);
+    PluginNode stage;
+    try {
+      stage = splitPluginNode(stages[i], path, false);
+    } catch (const ConfigError& e) {
+      throw run.document.withLocation(e);
+    }
+    if (stage.plugin == kChainPolicyName) {
+      throw run.document.withLocation(ConfigError(
+          joinKeyPath(path, "plugin"), "a chain cannot be a stage of a chain: list its stages"));
+    }
+    std::shared_ptr<ElasticPolicy> policy = createNamed<ElasticPolicy>(run, stage);
+    effective_stages.push_back(configurePlugin(run, *policy, stage));
+    built.push_back({path + " (" + stage.plugin + ")", std::move(policy)});
+  }
+  YAML::Node effective(YAML::NodeType::Map);
+  effective["plugin"] = kChainPolicyName;
+  effective["stages"] = effective_stages;
+  run.effective["policy"] = effective;
+  return std::make_shared<ChainPolicy>(std::move(built));
 }
 
 }  // namespace
@@ -70,8 +122,12 @@ RunAssembly assembleRun(const std::string& config_path,
   configureNamed(run, *run.source, nodes.source, run.effective, "source");
 
   if (scope == AssemblyScope::kEverything) {
-    run.policy = createNamed<ElasticPolicy>(run, nodes.policy);
-    configureNamed(run, *run.policy, nodes.policy, run.effective, "policy");
+    if (nodes.policy.plugin == kChainPolicyName) {
+      run.policy = assembleChain(run, nodes.policy);
+    } else {
+      run.policy = createNamed<ElasticPolicy>(run, nodes.policy);
+      configureNamed(run, *run.policy, nodes.policy, run.effective, "policy");
+    }
   }
 
   YAML::Node sensors_node = run.effective["sensors"];

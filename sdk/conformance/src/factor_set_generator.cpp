@@ -53,16 +53,26 @@ std::vector<GeneratedWindow> generateFactorWindows(std::uint64_t seed,
     const int keyframes = draw.integer(3, 12);
     const KeyframeId first_kf = static_cast<KeyframeId>(w) * 10;
     FactorId next_id = static_cast<FactorId>(w) * 100000 + 1 + draw.integer(0, 50);
-    auto add = [&](Modality m, KeyframeId kf, int dim, double d2) {
+    auto add = [&](Modality m, const char* sensor, KeyframeId kf, int dim, double d2) {
       FactorResidual f;
       f.id = next_id;
       next_id += 1 + static_cast<FactorId>(draw.integer(0, 3));
       f.modality = m;
+      f.sensor = sensor;
       f.keyframe = kf;
       f.stamp = kFirstStamp + kf * kSecond;
       f.dim = dim;
       f.d2 = d2;
       window.factors.push_back(f);
+    };
+    // A frame's tallies as the kernel gives them: N^all = its factors here plus those culled in
+    // earlier windows (sometimes some were).
+    auto tally = [&](std::size_t first, int removed_before) {
+      const int n = static_cast<int>(window.factors.size() - first);
+      for (std::size_t i = first; i < window.factors.size(); ++i) {
+        window.factors[i].frame_all = n + removed_before;
+        window.factors[i].frame_removed = removed_before;
+      }
     };
     auto residual = [&](int dim, bool bad_group) {
       double d2 = draw.chiSquare(dim);
@@ -72,13 +82,27 @@ std::vector<GeneratedWindow> generateFactorWindows(std::uint64_t seed,
     };
     for (int k = 0; k < keyframes; ++k) {
       const KeyframeId kf = first_kf + k;
-      if (k == 0 && draw.chance(0.8)) add(modality::kPrior, kf, 15, residual(15, false));
-      if (k > 0) add(modality::kImu, kf, 15, residual(15, false));
-      const bool bad_v = draw.chance(options.bad_frame_rate);
-      for (int i = draw.integer(0, 25); i > 0; --i) add(modality::kVisual, kf, 2, residual(2, bad_v));
+      if (k == 0 && draw.chance(0.8)) add(modality::kPrior, "kernel", kf, 15, residual(15, false));
+      if (k > 0) add(modality::kImu, "imu0", kf, 15, residual(15, false));
+      // Two cameras: two frames of modality V on one keyframe.
+      for (const char* camera : {"cam0", "cam1"}) {
+        const bool bad_v = draw.chance(options.bad_frame_rate);
+        const std::size_t first = window.factors.size();
+        for (int i = draw.integer(0, 25); i > 0; --i) {
+          add(modality::kVisual, camera, kf, 2, residual(2, bad_v));
+        }
+        tally(first, draw.chance(0.3) ? draw.integer(0, 6) : 0);
+      }
       const bool bad_l = draw.chance(options.bad_frame_rate);
-      for (int i = draw.integer(0, 40); i > 0; --i) add(modality::kLidar, kf, 1, residual(1, bad_l));
-      if (draw.chance(0.7)) add(modality::kGnss, kf, 3, residual(3, false));
+      const std::size_t first_l = window.factors.size();
+      for (int i = draw.integer(0, 40); i > 0; --i) {
+        add(modality::kLidar, "lidar0", kf, 1, residual(1, bad_l));
+      }
+      tally(first_l, draw.chance(0.3) ? draw.integer(0, 10) : 0);
+      if (draw.chance(0.7)) {
+        add(modality::kGnss, "gnss0", kf, 3, residual(3, false));
+        tally(window.factors.size() - 1, 0);
+      }
     }
     window.window.index = w;
     window.window.oldest = kFirstStamp + first_kf * kSecond;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <tuple>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,10 +38,7 @@ bool identical(const PolicyDecision& a, const PolicyDecision& b) {
 PolicyDecision canonical(PolicyDecision d) {
   std::sort(d.remove.begin(), d.remove.end());
   d.remove.erase(std::unique(d.remove.begin(), d.remove.end()), d.remove.end());
-  auto less = [](const DegradedPair& a, const DegradedPair& b) {
-    return std::make_pair(a.modality, a.keyframe) < std::make_pair(b.modality, b.keyframe);
-  };
-  std::sort(d.degraded.begin(), d.degraded.end(), less);
+  std::sort(d.degraded.begin(), d.degraded.end());
   d.degraded.erase(std::unique(d.degraded.begin(), d.degraded.end()), d.degraded.end());
   return d;
 }
@@ -62,9 +60,11 @@ void inspect(const GeneratedWindow& w, const PolicyDecision& d, const std::strin
              DecisionProblems& problems) {
   std::map<FactorId, Modality> modality_of;
   std::set<std::pair<Modality, KeyframeId>> pairs;
+  std::set<std::tuple<Modality, KeyframeId, std::string>> frames;
   for (const FactorResidual& f : w.factors) {
     modality_of[f.id] = f.modality;
     pairs.insert({f.modality, f.keyframe});
+    frames.insert({f.modality, f.keyframe, f.sensor});
   }
   for (FactorId id : d.remove) {
     const auto it = modality_of.find(id);
@@ -77,10 +77,14 @@ void inspect(const GeneratedWindow& w, const PolicyDecision& d, const std::strin
     }
   }
   for (const DegradedPair& pair : d.degraded) {
-    if (pairs.count({pair.modality, pair.keyframe}) == 0) {
-      problems.unknown_pairs.push_back(label + ": declares (" + modalityText(pair.modality) +
-                                       ", keyframe " + std::to_string(pair.keyframe) +
-                                       ") degraded, which has no factor in the window");
+    const bool exists = pair.sensor.empty()
+                            ? pairs.count({pair.modality, pair.keyframe}) != 0
+                            : frames.count({pair.modality, pair.keyframe, pair.sensor}) != 0;
+    if (!exists) {
+      problems.unknown_pairs.push_back(
+          label + ": declares (" + modalityText(pair.modality) + ", keyframe " +
+          std::to_string(pair.keyframe) + (pair.sensor.empty() ? "" : ", sensor " + pair.sensor) +
+          ") degraded, which has no factor in the window");
     }
   }
 }

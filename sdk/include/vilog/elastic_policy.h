@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vilog/export.h"
@@ -38,6 +39,10 @@ struct FactorResidual {
 /// frame stays degraded: the kernel refuses that sensor's later factors on that keyframe. A pair
 /// without a sensor ("") stands for every sensor of that modality with factors on the keyframe.
 struct DegradedPair {
+  DegradedPair() = default;
+  DegradedPair(Modality m, KeyframeId kf, std::string sensor_name = std::string())
+      : modality(m), keyframe(kf), sensor(std::move(sensor_name)) {}
+
   Modality modality = 0;
   KeyframeId keyframe = kNoKeyframe;
   std::string sensor;

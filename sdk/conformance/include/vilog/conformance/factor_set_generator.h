@@ -23,8 +23,11 @@ struct FactorSetOptions {
 };
 
 /// Random but reproducible (fixed `seed`) windows of factors: modalities I (dim 15, one per
-/// keyframe but the oldest), P (dim 15, on the oldest keyframe, most windows), V (dim 2, 0–25
-/// per keyframe), L (dim 1, 0–40), G (dim 3, at most one). 3–12 keyframes a window, 1 s apart;
+/// keyframe but the oldest, sensor imu0), P (dim 15, on the oldest keyframe, most windows,
+/// "kernel"), V (dim 2, 0–25 per keyframe from each of two cameras cam0 and cam1: two frames of
+/// one letter), L (dim 1, 0–40, lidar0), G (dim 3, at most one, gnss0). Each V and L frame
+/// carries the kernel's tallies (frame_all, frame_removed): about a third of them lost factors
+/// in earlier windows. 3–12 keyframes a window, 1 s apart;
 /// window i starts 10·i s after the first, so 12 windows cover about two minutes. D is a χ²
 /// draw of the factor's dimension, with outliers (IMU and prior factors get outliers too, to
 /// tempt a careless policy). Ids are unique within a window, increasing with gaps, in

@@ -26,7 +26,9 @@ struct PolicyCheckOptions {
 ///                               decisions as sets (removed ids, degraded pairs);
 ///   policy.keeps_imu_and_prior  no decision removes an I or P factor;
 ///   policy.removes_existing     every removed id is a factor of the window;
-///   policy.degraded_pairs_exist every degraded pair is a (modality, keyframe) of the window;
+///   policy.degraded_pairs_exist every degraded pair is a frame of the window: (modality,
+///                               keyframe, sensor), or (modality, keyframe) when it names no
+///                               sensor;
 ///   policy.non_finite_residuals with NaN / ±Inf D values: no exception, no I or P removal,
 ///                               only existing ids, only existing pairs;
 ///   policy.empty_window         an empty window: no exception, nothing removed or degraded.
