@@ -5,7 +5,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VILOG_SIM_PROFI
 file(READ ${VILOG_SIM_PROFILE} VILOG_SPEED_PROFILE_TEXT)
 configure_file(speed_profile_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/speed_profile_data.cpp @ONLY)
 
-# Everything but the registration: shared with tests/source_sim.
+# Everything but the registration, the generated profile source included, is one object
+# library compiled once with the plugin's flags: the plugin links it, and so does tests/source_sim.
 set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_model.cpp
@@ -25,10 +26,11 @@ set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/urban_scenario.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/world.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/world_builder.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/yaml_read.cpp
-  CACHE INTERNAL "sources of the sim source plugin (without its registration)")
-
-vilog_add_plugin(vilog_plugin_sim
-  SOURCES ${VILOG_SIM_SOURCES} plugin.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/yaml_read.cpp)
+vilog_add_plugin_objects(vilog_plugin_sim_objects
+  SOURCES ${VILOG_SIM_SOURCES}
   LIBRARIES yaml-cpp Eigen3::Eigen ${GeographicLib_LIBRARIES})
-target_include_directories(vilog_plugin_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GeographicLib_INCLUDE_DIRS})
+target_include_directories(vilog_plugin_sim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${GeographicLib_INCLUDE_DIRS})
+
+vilog_add_plugin(vilog_plugin_sim SOURCES plugin.cpp OBJECTS vilog_plugin_sim_objects)

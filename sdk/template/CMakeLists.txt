@@ -12,8 +12,15 @@ endif()
 
 find_package(vilog 0.1 REQUIRED)
 
+# The plugin's class (everything but its registration) as an object library, compiled once with
+# the settings a plugin needs; a test program of yours links my_policy_objects too and calls the
+# class directly, on the very objects the plugin ships.
+vilog_add_plugin_objects(my_policy_objects SOURCES src/max_share_policy.cpp)
+target_include_directories(my_policy_objects PUBLIC src)
+
 # vilog_add_plugin() builds a MODULE library with hidden symbols and -fno-gnu-unique, linked
 # against vilog::sdk only. Its output lands in this build folder.
 vilog_add_plugin(my_policy
-  SOURCES src/max_share_policy.cpp src/plugin.cpp
+  SOURCES src/plugin.cpp
+  OBJECTS my_policy_objects
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

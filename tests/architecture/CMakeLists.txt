@@ -3,3 +3,11 @@
 add_test(NAME architecture.include_boundaries
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_boundaries.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.include_boundaries PROPERTIES LABELS unit)
+
+# The build, checked: every plugin source is compiled once, with the plugin settings; tests link
+# the plugins' object libraries rather than compiling plugin sources again.
+add_test(NAME architecture.plugin_sources_compiled_once
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_sources_compiled_once.sh ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR})
+set_tests_properties(architecture.plugin_sources_compiled_once PROPERTIES
+  LABELS unit SKIP_RETURN_CODE 77)

@@ -1,9 +1,8 @@
 # Marginalisation through the production graph manager on a nonlinear IMU + GNSS problem: the
-# imu plugin's classes (vilog_imu_testlib, tests/imu) and the gnss plugin's factor compiled in,
-# the graph tests' fakes (tests/graph/graph_test_util.h) for the sensor.
+# imu and gnss plugins' classes linked in from their object libraries, the imu tests' helpers
+# (tests/imu/imu_test_util.h) and the graph tests' fakes (tests/graph/graph_test_util.h).
 vilog_add_test(test_marginalization
   SOURCES nonlinear_marginalization_test.cpp
-          ${PROJECT_SOURCE_DIR}/plugins/gnss/gnss_factor.cpp
-  LIBRARIES vilog_imu_testlib)
-target_include_directories(test_marginalization PRIVATE ${PROJECT_SOURCE_DIR}/plugins/gnss
+  LIBRARIES vilog_plugin_imu_objects vilog_plugin_gnss_objects)
+target_include_directories(test_marginalization PRIVATE ${PROJECT_SOURCE_DIR}/tests/imu
                            ${PROJECT_SOURCE_DIR}/tests/graph)

@@ -1,5 +1,5 @@
-# The culling policies: their classes compiled in directly (not the plugin registration), plus
-# a load test of the three built plugin libraries through Boost.DLL.
+# The culling policies: their classes linked in from the plugins' object libraries (not the
+# plugin registration), plus a load test of the three built plugin libraries through Boost.DLL.
 set(VILOG_POLICY_PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)
 vilog_add_test(test_policies
   SOURCES
@@ -7,9 +7,7 @@ vilog_add_test(test_policies
     keep_all_policy_test.cpp
     schedule_policy_test.cpp
     policy_plugins_load_test.cpp
-    ${VILOG_POLICY_PLUGIN_DIR}/policy_chi2/chi2_policy.cpp
-    ${VILOG_POLICY_PLUGIN_DIR}/policy_keep_all/keep_all_policy.cpp
-    ${VILOG_POLICY_PLUGIN_DIR}/policy_schedule/schedule_policy.cpp
-  LIBRARIES vilog_sdk Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
+  LIBRARIES vilog_plugin_chi2_objects vilog_plugin_keep_all_objects vilog_plugin_schedule_objects
+            Boost::filesystem ${CMAKE_DL_LIBS})
 target_include_directories(test_policies PRIVATE ${VILOG_POLICY_PLUGIN_DIR})
 add_dependencies(test_policies vilog_plugin_chi2 vilog_plugin_keep_all vilog_plugin_schedule)
