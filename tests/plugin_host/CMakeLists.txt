@@ -1,6 +1,7 @@
 # The plugin host's tests, with their own test plugins. The plugins are built into this
 # folder's binary dir (never into the real plugin folder, never installed):
-#   plugins/      one good policy "test_good" 1.0.0, a source, and one library per fault
+#   plugins/      one good policy "test_good" 1.0.0, a source, one library per fault, and a
+#                 plugin built against SDK ABI 1 ("test_abi1")
 #   plugins_dup/  a second "test_good" (2.0.0): the duplicate-name and search-order tests
 set(host_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set(host_dup_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins_dup)
@@ -25,6 +26,8 @@ vilog_host_test_plugin(bad_magic ${host_plugin_dir} fault_plugin.cpp
 vilog_host_test_plugin(abi_major ${host_plugin_dir} fault_plugin.cpp
   VILOG_TEST_NAME="test_abi_major" VILOG_TEST_FIELD=abi_major
   "VILOG_TEST_VALUE=(vilog::kAbiMajor + 1)")
+# A plugin as SDK 0.1 (ABI 1.0) built it: the 1.x record, with abi_major 1.
+vilog_host_test_plugin(abi1 ${host_plugin_dir} abi1_plugin.cpp)
 vilog_host_test_plugin(abi_minor ${host_plugin_dir} fault_plugin.cpp
   VILOG_TEST_NAME="test_abi_minor" VILOG_TEST_FIELD=abi_minor
   "VILOG_TEST_VALUE=(vilog::kAbiMinor + 1)")

@@ -61,6 +61,30 @@ TEST(PluginDescriptorCheck, RefusesAnotherMajorWithoutReadingTheRest) {
   EXPECT_EQ(p.find("sizeof"), std::string::npos) << p;
 }
 
+// An older major (a plugin built against SDK ABI 1 under an ABI 2 kernel) is told to rebuild;
+// a newer one to update vilog. Both name the two majors.
+TEST(PluginDescriptorCheck, SaysWhichMajorThePluginWasBuiltAgainstAndWhatToDo) {
+  static_assert(kAbiMajor >= 2, "an older major exists");
+  VilogPluginDescriptor d = goodDescriptor();
+  d.abi_major = kAbiMajor - 1;
+  const std::string older = problem(d);
+  const std::string theirs = std::to_string(kAbiMajor - 1) + ".x";
+  const std::string ours = std::to_string(kAbiMajor) + ".x";
+  EXPECT_NE(older.find("'abi_major'"), std::string::npos) << older;
+  EXPECT_NE(older.find("built against vilog SDK ABI " + theirs), std::string::npos) << older;
+  EXPECT_NE(older.find("this vilog is ABI " + ours), std::string::npos) << older;
+  EXPECT_NE(older.find(std::string("SDK ") + kSdkVersion), std::string::npos) << older;
+  EXPECT_NE(older.find("rebuild the plugin against this SDK"), std::string::npos) << older;
+  EXPECT_EQ(older.find("update vilog"), std::string::npos) << older;
+
+  d.abi_major = kAbiMajor + 1;
+  const std::string newer = problem(d);
+  EXPECT_NE(newer.find("built against vilog SDK ABI " + std::to_string(kAbiMajor + 1) + ".x"),
+            std::string::npos) << newer;
+  EXPECT_NE(newer.find("newer than this vilog (ABI " + ours), std::string::npos) << newer;
+  EXPECT_NE(newer.find("update vilog"), std::string::npos) << newer;
+}
+
 TEST(PluginDescriptorCheck, RefusesANewerMinor) {
   VilogPluginDescriptor d = goodDescriptor();
   d.abi_minor = kAbiMinor + 1;

@@ -55,8 +55,9 @@ TEST(PluginHost, ListsTheGoodPluginsAndRefusesEachFaultWithItsReason) {
   EXPECT_EQ(host.find("test_source")->kind, PluginKind::kSource);
   EXPECT_EQ(host.find("nope"), nullptr);
 
-  EXPECT_EQ(host.refused().size(), 9u);
+  EXPECT_EQ(host.refused().size(), 10u);
   EXPECT_THAT(reasonFor(host, testPlugin("abi_major")), HasSubstr("'abi_major'"));
+  EXPECT_THAT(reasonFor(host, testPlugin("abi1")), HasSubstr("built against vilog SDK ABI 1.x"));
   EXPECT_THAT(reasonFor(host, testPlugin("abi_minor")), HasSubstr("'abi_minor'"));
   EXPECT_THAT(reasonFor(host, testPlugin("fingerprint")), HasSubstr("'sizeof_imu_sample'"));
   EXPECT_THAT(reasonFor(host, testPlugin("bad_magic")), HasSubstr("'magic'"));
@@ -172,6 +173,15 @@ TEST(PluginHost, AnUnknownNameListsWhatWasFoundAndRelatedRefusals) {
   } catch (const PluginError& e) {
     EXPECT_THAT(e.what(), HasSubstr("refused: " + testPlugin("abi_major").string()));
     EXPECT_THAT(e.what(), HasSubstr("'abi_major'"));
+  }
+  // A config naming a plugin built against SDK ABI 1 learns why it cannot have it.
+  try {
+    host.create<ElasticPolicy>("test_abi1");
+    FAIL() << "an ABI 1 plugin was handed out";
+  } catch (const PluginError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(testPlugin("abi1").string()));
+    EXPECT_THAT(e.what(), HasSubstr("built against vilog SDK ABI 1.x"));
+    EXPECT_THAT(e.what(), HasSubstr("rebuild the plugin against this SDK"));
   }
 }
 

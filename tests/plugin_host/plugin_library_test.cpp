@@ -64,6 +64,18 @@ TEST(PluginLibrary, RefusesAnotherAbiMajor) {
   EXPECT_THAT(refusal(testPlugin("abi_major")), HasSubstr("'abi_major'"));
 }
 
+// A real library whose record is what SDK 0.1 (ABI 1.0) wrote: refused on the record alone (its
+// factory aborts the process if called), with a message that names the file (refusal() checks)
+// and says it was built against ABI 1 while this vilog is ABI 2, and must be rebuilt.
+TEST(PluginLibrary, RefusesAPluginBuiltAgainstSdkAbi1) {
+  const std::string reason = refusal(testPlugin("abi1"));
+  EXPECT_THAT(reason, HasSubstr("'abi_major'"));
+  EXPECT_THAT(reason, HasSubstr("built against vilog SDK ABI 1.x"));
+  EXPECT_THAT(reason, HasSubstr("this vilog is ABI " + std::to_string(kAbiMajor) + ".x"));
+  EXPECT_THAT(reason, HasSubstr("rebuild the plugin against this SDK"));
+  EXPECT_FALSE(isLoaded(testPlugin("abi1")));
+}
+
 TEST(PluginLibrary, RefusesANewerAbiMinor) {
   const std::string reason = refusal(testPlugin("abi_minor"));
   EXPECT_THAT(reason, HasSubstr("'abi_minor'"));

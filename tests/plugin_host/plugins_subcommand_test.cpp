@@ -1,4 +1,5 @@
-// `vilog plugins` run as a separate process, as a user runs it.
+// `vilog plugins` (and `vilog check-plugin` on the host's refused test plugins) run as a
+// separate process, as a user runs it.
 #include <sys/wait.h>
 
 #include <array>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "test_plugins.h"
+#include "vilog/version.h"
 
 namespace vilog::kernel {
 namespace {
@@ -58,6 +60,36 @@ TEST(PluginsSubcommand, ListsThePluginsFoundAndWhyFilesWereRefused) {
   EXPECT_THAT(r.output, HasSubstr("'kind'"));
   EXPECT_THAT(r.output, HasSubstr("not a vilog plugin"));
   EXPECT_THAT(r.output, HasSubstr(testPlugin("garbage").string()));
+}
+
+// A plugin built against SDK ABI 1: listed under the refused files, with its file and a reason
+// that says which ABI it was built against and that it must be rebuilt.
+TEST(PluginsSubcommand, SaysPlainlyThatAnAbi1PluginMustBeRebuilt) {
+  const Result r = runVilog("plugins --path " + quoted(testPluginDir().string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The reason is the line below the file's.
+  const std::string file_line = "  " + testPlugin("abi1").string() + "\n";
+  const std::size_t at = r.output.find(file_line);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::size_t begin = at + file_line.size();
+  const std::string reason = r.output.substr(begin, r.output.find('\n', begin) - begin);
+  EXPECT_THAT(reason, HasSubstr("field 'abi_major' of the ABI record is 1, the kernel's is " +
+                                std::to_string(kAbiMajor) +
+                                ": the plugin was built against vilog SDK ABI 1.x; this vilog is "
+                                "ABI " + std::to_string(kAbiMajor) + ".x, SDK " + kSdkVersion +
+                                ": rebuild the plugin against this SDK"));
+  EXPECT_THAT(r.output, Not(HasSubstr("test_abi1 ")));  // not among the plugins found
+}
+
+TEST(CheckPluginSubcommand, RefusesAnAbi1PluginWithExitTwoAndSaysWhy) {
+  const Result r = runVilog("check-plugin " + quoted(testPlugin("abi1").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the library cannot be loaded"));
+  EXPECT_THAT(r.output, HasSubstr(testPlugin("abi1").string()));
+  EXPECT_THAT(r.output, HasSubstr("built against vilog SDK ABI 1.x; this vilog is ABI " +
+                                  std::to_string(kAbiMajor) + ".x"));
+  EXPECT_THAT(r.output, HasSubstr("rebuild the plugin against this SDK"));
+  EXPECT_THAT(r.output, Not(HasSubstr("an ABI 1 plugin's factory")));
 }
 
 TEST(PluginsSubcommand, ARelativePathIsTakenFromTheWorkingDirectory) {

@@ -1,8 +1,10 @@
 #include "plugin_host/plugin_descriptor_check.h"
 
 #include <cstdio>
+#include <string>
 
 #include "vilog/plugin.h"
+#include "vilog/version.h"
 
 namespace vilog::kernel {
 namespace {
@@ -35,8 +37,19 @@ std::optional<std::string> descriptorProblem(const VilogPluginDescriptor& d,
            hex(kernel.magic) + " ('VLOG'): not a vilog plugin descriptor";
   }
   if (d.abi_major != kernel.abi_major) {
-    return mismatch("abi_major", d.abi_major, kernel.abi_major,
-                    "built against another major version of the vilog SDK: rebuild the plugin");
+    // Which SDK the plugin was built against and what to do about it; nothing past abi_minor is
+    // read, since another major may lay the record out differently.
+    const std::string head = "field 'abi_major' of the ABI record is " +
+                             std::to_string(d.abi_major) + ", the kernel's is " +
+                             std::to_string(kernel.abi_major) + ": the plugin was built against "
+                             "vilog SDK ABI " + std::to_string(d.abi_major) + ".x";
+    const std::string ours =
+        "ABI " + std::to_string(kernel.abi_major) + ".x, SDK " + std::string(kSdkVersion);
+    if (d.abi_major < kernel.abi_major) {
+      return head + "; this vilog is " + ours + ": rebuild the plugin against this SDK";
+    }
+    return head + ", newer than this vilog (" + ours +
+           "): update vilog, or rebuild the plugin against this SDK";
   }
   if (d.abi_minor > kernel.abi_minor) {
     return "field 'abi_minor' of the ABI record is " + std::to_string(d.abi_minor) +

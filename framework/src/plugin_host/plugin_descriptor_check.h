@@ -21,7 +21,9 @@ inline constexpr std::size_t kDescriptorStableBytes = 3 * sizeof(std::uint32_t);
 /// lay the record out differently. `symbol_bytes` is the size of the exported symbol when known
 /// (0 = unknown): a symbol too small to hold the fields about to be read is refused first.
 /// The message reads e.g. "field 'sizeof_imu_sample' of the ABI record is 999, the kernel's is
-/// 128 (...)".
+/// 128 (...)". For another major it says which SDK ABI the plugin was built against and what to
+/// do: "... the plugin was built against vilog SDK ABI 1.x; this vilog is ABI 2.x, SDK 0.2.0:
+/// rebuild the plugin against this SDK" (a newer major: update vilog, or rebuild the plugin).
 std::optional<std::string> descriptorProblem(const VilogPluginDescriptor& descriptor,
                                              std::size_t symbol_bytes = 0);
 
