@@ -61,9 +61,11 @@ function(vilog_add_plugin target)
   # instantiations (std:: templates keep default visibility despite -fvisibility=hidden) can
   # interpose on a NODELETE library's own copies (GeographicLib holds STB_GNU_UNIQUE symbols),
   # which makes glibc keep the plugin loaded for ever.
+  # file(CONFIGURE) rewrites the script only when its text changes: a re-configure does not
+  # relink every plugin.
   set(version_script ${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
-  file(WRITE ${version_script}
-    "{\n  global: vilog_plugin_descriptor; vilog_create_plugin;\n  local: *;\n};\n")
+  file(CONFIGURE OUTPUT ${version_script}
+    CONTENT "{\n  global: vilog_plugin_descriptor; vilog_create_plugin;\n  local: *;\n};\n")
   target_link_options(${target} PRIVATE -Wl,--version-script=${version_script})
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${version_script})
   if(ARG_OUTPUT_DIRECTORY)
