@@ -1,6 +1,9 @@
 # Simulated micro air vehicle in a courtyard (~150 s, like NTU VIRAL eee_03): take-off, a
 # figure-eight with climbs and descents, fast yaw turns, landing. Same sensor suite as urban.
-#   vilog run configs/sim/mav.yaml --set source.seed=7
+# This file is the suite: mav_ig.yaml and mav_i.yaml run it (the camera and LiDAR plugins are
+# later issues, so `vilog run` on this file itself exits 2: no plugin named 'camera').
+#   vilog sim configs/sim/mav.yaml --out out/mav_data --set source.seed=7
+#   vilog run configs/sim/mav_ig.yaml --set source.seed=7
 source:
   plugin: sim
   scenario: mav

@@ -2,7 +2,11 @@
 # of the paper's building00), speed = the real i2Nav-Robot street00 odometer profile (built into
 # the sim plugin from street00_speed_10hz.txt beside this file). Sensor suite of the i2Nav-Robot:
 # ADIS16465 IMU (front-right-down body), left camera, AT128-mounted LiDAR pose, GNSS antenna.
-#   vilog run configs/sim/urban.yaml --set source.duration_s=60 --set source.seed=7
+# This file is the suite: the topology files beside it (urban_ig.yaml, urban_i.yaml) run it. With
+# all four sensors it is the simulator's full data set; the camera and LiDAR plugins are later
+# issues, so `vilog run` on this file itself says that no plugin named 'camera' is found (exit 2).
+#   vilog sim configs/sim/urban.yaml --out out/urban_data --set source.duration_s=60 --set source.seed=7
+#   vilog run configs/sim/urban_ig.yaml --set source.duration_s=60 --set source.seed=7
 source:
   plugin: sim
   scenario: urban
@@ -13,7 +17,7 @@ source:
   # The truth the estimator has to find (what `sensors:` says is only its initial guess).
   truth:
     cam0:
-      T_b_c:   # i2Nav-Robot camera.left.T_imu_cam, rotated by ~0.5° and shifted by 2 cm
+      T_b_c:   # i2Nav-Robot camera.left.T_imu_cam; the estimator's guess (sensors.cam0) is 2 cm off in y
         matrix: [[0.00549192, -0.00206914, 0.99998278, 0.09],
                  [0.99998051, -0.00295932, -0.00549803, -0.18],
                  [0.00297065, 0.99999348, 0.00205284, -0.054],

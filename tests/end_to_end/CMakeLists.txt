@@ -10,7 +10,7 @@ add_test(NAME long.urban_ig_1200s
           ${PROJECT_SOURCE_DIR}/configs/sim/urban_ig.yaml ${CMAKE_CURRENT_BINARY_DIR}/urban_ig_1200
           0.10 0.3)
 set_tests_properties(long.urban_ig_1200s PROPERTIES LABELS long TIMEOUT 3600)
-# mav with IG (the issue asks for the figure, sets no goal): measured ATE 0.022 m, ARE 0.13 deg.
+# mav with IG (the issue asks for the figure, sets no goal; it is in docs/benchmarks.md).
 add_test(NAME long.mav_ig_150s
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_goal.sh $<TARGET_FILE:vilog>
           ${PROJECT_SOURCE_DIR}/configs/sim/mav_ig.yaml ${CMAKE_CURRENT_BINARY_DIR}/mav_ig_150
@@ -31,3 +31,9 @@ add_dependencies(test_topology vilog_plugin_sim vilog_plugin_imu vilog_plugin_gn
 # The I topology from the static start (its drift with the zero-velocity/zero-rotation updates).
 vilog_add_test(test_imu_only SOURCES imu_only_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_chi2)
+
+# Every usage line the configs show in their comments runs as written (shortened to 20 s).
+add_test(NAME end_to_end.config_usage_lines
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_usage_lines.sh $<TARGET_FILE:vilog>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/config_usage_lines)
+set_tests_properties(end_to_end.config_usage_lines PROPERTIES LABELS end_to_end TIMEOUT 600)

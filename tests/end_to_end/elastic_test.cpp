@@ -199,14 +199,14 @@ TEST_F(MultipathOutliers, ChiSquareCullsTheMultipathFixesAndKeepsTheCleanOnes) {
     std::cout << "[ elastic  ] missed outlier at " << nsToSeconds(t) << " s\n";
   }
 
-  // Enough outliers for 95 % to mean something (measured 17 judged, 17 culled; clean 2 of 327).
+  // Enough outliers for 95 % to mean something (the counts: docs/benchmarks.md, elastic).
   ASSERT_GE(judged_outliers, 10);
   ASSERT_GT(judged_clean, 200);
   EXPECT_GE(rejected_outliers, 0.95 * judged_outliers);
   EXPECT_LE(culled_clean, 0.02 * judged_clean);
 }
 
-// Measured: keep_all ATE 0.90 m against chi2's 0.10 m (8.6x); asserted > 4x.
+// keep_all against chi2 on the same data (the figures: docs/benchmarks.md, elastic).
 TEST_F(MultipathOutliers, KeepAllKeepsEveryFixAndIsClearlyLessAccurate) {
   ASSERT_EQ(chi2_status_, 0) << chi2_log_;
   ASSERT_EQ(keep_all_status_, 0) << keep_all_log_;
@@ -223,15 +223,14 @@ TEST_F(MultipathOutliers, KeepAllKeepsEveryFixAndIsClearlyLessAccurate) {
   ASSERT_TRUE(std::isfinite(ate_chi2) && std::isfinite(ate_keep_all));
   std::cout << "[ elastic  ] ATE chi2 " << ate_chi2 << " m, keep_all " << ate_keep_all
             << " m, ratio " << ate_keep_all / ate_chi2 << "\n";
-  EXPECT_LT(ate_chi2, 0.5);  // measured 0.10 m
+  EXPECT_LT(ate_chi2, 0.5);
   EXPECT_GT(ate_keep_all, 4.0 * ate_chi2);
 }
 
 // ---------------------------------------------------------------------------------------------
 // A 60 s GNSS outage in the middle of a 400 s run (the suite's 450–480 s outage lies past the
-// end), bridged by IMU dead reckoning. Measured: ATE 0.27 m over the run; the online error grows
-// to 3.13 m at the end of the outage, and the first window with GNSS again corrects it in one
-// step of 3.17 m (the online error 5–15 s after: 0.07 m or less).
+// end), bridged by IMU dead reckoning: the online error grows through the outage, and the first
+// window with GNSS again corrects it in one step (the figures: docs/benchmarks.md, elastic).
 class GnssOutage : public ::testing::Test {
  protected:
   static constexpr double kOutageStart = 200.0, kOutageEnd = 260.0, kDuration = 400.0;
@@ -326,8 +325,8 @@ TEST_F(GnssOutage, RunCompletesWithFinitePosesAndBoundedError) {
   std::cout << "[ elastic  ] 60 s outage: ATE " << ate << " m over 400 s; online error at "
             << drift_at << " s (end of the IMU-only stretch) " << drift << " m, worst " << worst
             << " m\n";
-  EXPECT_LT(ate, 1.0);     // measured 0.27 m
-  EXPECT_LT(worst, 10.0);  // measured 3.13 m: IMU-only drift over 60 s of driving
+  EXPECT_LT(ate, 1.0);
+  EXPECT_LT(worst, 10.0);  // IMU-only drift over 60 s of driving
 }
 
 TEST_F(GnssOutage, NoJumpLargerThanTheErrorWhenGnssReturns) {
@@ -352,9 +351,9 @@ TEST_F(GnssOutage, NoJumpLargerThanTheErrorWhenGnssReturns) {
 
   // The accuracy the estimate has with GNSS: the worst online error over the 60 s before the
   // outage. After the return the estimate sits anywhere within that of the truth, so a full
-  // correction is a step of up to error_before + aided (measured 0.11 m): without this
-  // allowance a perfect one-window correction would fail by the noise of the new estimate
-  // (measured step 3.169 m against error_before 3.133 m). A step beyond it is an overshoot.
+  // correction is a step of up to error_before + aided: without this allowance a perfect
+  // one-window correction would fail by the noise of the new estimate (a step a few cm above
+  // error_before). A step beyond it is an overshoot.
   double aided = 0.0;
   for (const TumPose& pose : online) {
     if (pose.stamp_ns >= relative(start, kOutageStart - 60.0) &&

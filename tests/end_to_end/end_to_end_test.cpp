@@ -89,8 +89,7 @@ TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
 }
 
 // The accuracy goal (ATE <= 0.10 m, ARE <= 0.3 deg on 1200 s: the `long` test) already
-// on the shortened 150 s run (measured ATE 0.015 m, unaligned 0.017 m, ARE 0.18 deg with the
-// keyframes at the GNSS epochs; 0.028 m, 0.031 m, 0.34 deg with a keyframe every 0.5 m).
+// on the shortened 150 s run (the figures: docs/benchmarks.md).
 // GNSS must be aligned and in use.
 TEST_F(UrbanIgEndToEnd, GnssAidedAccuracyIsBounded) {
   ASSERT_EQ(live_status_, 0) << live_output_;

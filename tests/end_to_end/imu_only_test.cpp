@@ -1,8 +1,7 @@
 // The I topology end to end (`configs/sim/urban_i.yaml`): no GNSS, so the estimate is in the
 // IMU's own gravity-aligned frame; anchored at the first keyframe's true pose, its drift from the
 // static start is what the IMU and the zero-velocity/zero-rotation updates of the static start
-// give. Measured (seed 1): 0.002 m at 29 s (end of the 30 s static start), 1.07 m at 60 s
-// (30 s of driving), 14.4 m at 90 s.
+// give (the figures, with and without the updates: docs/benchmarks.md, I only).
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -77,7 +76,7 @@ int ImuOnlyStart::run_status_ = -1, ImuOnlyStart::sim_status_ = -1;
 TEST_F(ImuOnlyStart, TheStaticStartDoesNotDrift) {
   ASSERT_EQ(run_status_, 0) << run_log_;
   ASSERT_EQ(sim_status_, 0) << sim_log_;
-  // Without the updates (zero_velocity.enabled: false) the 30 s at rest drift 3.3 m, mostly
+  // Without the updates (zero_velocity.enabled: false) the 30 s at rest drift metres, mostly
   // upward (the unobserved accelerometer bias).
   const double at_rest = driftAt(29.0);
   std::cout << "[ imu only ] drift at 29 s (at rest) " << at_rest << " m, at 60 s (30 s driving) "
@@ -87,7 +86,6 @@ TEST_F(ImuOnlyStart, TheStaticStartDoesNotDrift) {
 
 TEST_F(ImuOnlyStart, ThirtySecondsOfDrivingStayWithinMetres) {
   ASSERT_EQ(run_status_, 0) << run_log_;
-  // Measured 1.07 m; 18 m without the static start's updates.
   EXPECT_LT(driftAt(60.0), 2.0);
 }
 

@@ -76,7 +76,7 @@ void GraphManager::addSensor(const std::string& name, std::shared_ptr<SensorPlug
   if (!plugin) throw std::invalid_argument("graph manager: null sensor '" + name + "'");
   const Modality letter =
       callPlugin(sensorPath(name), "modality()", [&] { return plugin->modality(); });
-  sensors_.push_back(Sensor{name, std::move(plugin), letter});
+  sensors_.push_back(Sensor{name, std::move(plugin), letter, MeasurementPeriod{}});
 }
 
 void GraphManager::fail(const std::string& sensor, Modality modality, const std::string& reason) {
