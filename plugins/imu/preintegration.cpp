@@ -46,25 +46,40 @@ void Preintegration::reintegrate(const Eigen::Vector3d& bias_accel,
   for (const Interval& interval : intervals_) propagate(interval);
 }
 
+Preintegration::Step Preintegration::step(const Interval& in) const {
+  const double dt = in.dt;
+  Step s;
+  const Eigen::Vector3d omega = 0.5 * (in.gyro0 + in.gyro1) - bias_gyro_;
+  s.theta = omega * dt;
+  s.dq_step = so3::exp(s.theta);
+  s.R_k = dq_.toRotationMatrix();
+  s.dq_next = (dq_ * s.dq_step).normalized();
+  s.R_k1 = s.dq_next.toRotationMatrix();
+  s.a0 = in.accel0 - bias_accel_;
+  s.a1 = in.accel1 - bias_accel_;
+  s.a_mid = 0.5 * (s.R_k * s.a0 + s.R_k1 * s.a1);
+  s.half_dt2 = 0.5 * dt * dt;
+  return s;
+}
+
 void Preintegration::propagate(const Interval& in) {
   const double dt = in.dt;
   if (dt <= 0.0) return;
   using Eigen::Matrix3d;
   using Eigen::Vector3d;
-  const Vector3d omega = 0.5 * (in.gyro0 + in.gyro1) - bias_gyro_;
-  const Vector3d theta = omega * dt;
-  const Eigen::Quaterniond dq_step = so3::exp(theta);
-  const Matrix3d R_k = dq_.toRotationMatrix();
-  const Eigen::Quaterniond dq_next = (dq_ * dq_step).normalized();
-  const Matrix3d R_k1 = dq_next.toRotationMatrix();
-  const Vector3d a0 = in.accel0 - bias_accel_;
-  const Vector3d a1 = in.accel1 - bias_accel_;
-  const Vector3d a_mid = 0.5 * (R_k * a0 + R_k1 * a1);
-  const double half_dt2 = 0.5 * dt * dt;
+  const Step st = step(in);
+  const Vector3d& theta = st.theta;
+  const Eigen::Quaterniond& dq_step = st.dq_step;
+  const Matrix3d& R_k = st.R_k;
+  const Matrix3d& R_k1 = st.R_k1;
+  const Vector3d& a0 = st.a0;
+  const Vector3d& a1 = st.a1;
+  const Vector3d& a_mid = st.a_mid;
+  const double half_dt2 = st.half_dt2;
   if (!with_covariance_) {
     dp_ += dv_ * dt + a_mid * half_dt2;
     dv_ += a_mid * dt;
-    dq_ = dq_next;
+    dq_ = st.dq_next;
     sum_dt_ += dt;
     return;
   }
@@ -150,7 +165,7 @@ void Preintegration::propagate(const Interval& in) {
 
   dp_ += dv_ * dt + a_mid * half_dt2;
   dv_ += a_mid * dt;
-  dq_ = dq_next;
+  dq_ = st.dq_next;
   sum_dt_ += dt;
 }
 
@@ -176,12 +191,39 @@ bool Preintegration::biasMovedBeyond(const Eigen::Vector3d& bias_accel,
 }
 
 NavState Preintegration::predict(const NavState& s) const {
+  return predictFrom(s, sum_dt_, dq_, dv_, dp_);
+}
+
+NavState Preintegration::predictThrough(const NavState& s, double dt,
+                                        const Eigen::Vector3d& gyro0,
+                                        const Eigen::Vector3d& accel0,
+                                        const Eigen::Vector3d& gyro1,
+                                        const Eigen::Vector3d& accel1) const {
+  if (with_covariance_) {
+    Preintegration longer = *this;
+    longer.integrate(dt, gyro0, accel0, gyro1, accel1);
+    return longer.predict(s);
+  }
+  if (dt <= 0.0) return predict(s);  // as propagate() skips such an interval
+  // The deltas-only branch of propagate(), on local deltas (the same operations in the same
+  // order: the same numbers).
+  const Step st = step(Interval{dt, gyro0, accel0, gyro1, accel1});
+  const Eigen::Vector3d dp = dp_ + (dv_ * dt + st.a_mid * st.half_dt2);
+  const Eigen::Vector3d dv = dv_ + st.a_mid * dt;
+  return predictFrom(s, sum_dt_ + dt, st.dq_next, dv, dp);
+}
+
+NavState Preintegration::predictFrom(const NavState& s, double sum_dt,
+                                     const Eigen::Quaterniond& dq_raw,
+                                     const Eigen::Vector3d& dv_raw,
+                                     const Eigen::Vector3d& dp_raw) const {
   const Eigen::Vector3d g_w(0.0, 0.0, kGravity);
-  const double T = sum_dt_;
+  const double T = sum_dt;
+  const Eigen::Vector3d dba = s.bias_accel - bias_accel_, dbg = s.bias_gyro - bias_gyro_;
   NavState out = s;
-  const Eigen::Quaterniond dq = correctedDeltaQ(s.bias_gyro);
-  const Eigen::Vector3d dv = correctedDeltaV(s.bias_accel, s.bias_gyro);
-  const Eigen::Vector3d dp = correctedDeltaP(s.bias_accel, s.bias_gyro);
+  const Eigen::Quaterniond dq = (dq_raw * so3::exp(dqDbg() * dbg)).normalized();
+  const Eigen::Vector3d dv = dv_raw + dvDba() * dba + dvDbg() * dbg;
+  const Eigen::Vector3d dp = dp_raw + dpDba() * dba + dpDbg() * dbg;
   out.q_w_b = (s.q_w_b * dq).normalized();
   out.v_w = s.v_w - g_w * T + s.q_w_b * dv;
   out.p_w_b = s.p_w_b + s.v_w * T - 0.5 * g_w * T * T + s.q_w_b * dp;

@@ -90,6 +90,16 @@ class Preintegration {
   /// state's biases).
   NavState predict(const NavState& state_i) const;
 
+  /// The state at the end of one more interval (arguments as integrate()) from the state at i:
+  /// what integrate() then predict() would give, bit for bit, without adding the interval —
+  /// this pre-integration is neither changed nor copied. It reads out a propagation between
+  /// two readings, as many times as needed, while the integration itself only ever advances
+  /// along whole readings (ImuPropagator). With the covariance on, the interval would move the
+  /// bias Jacobians too: that case integrates a copy (exact, not cheap).
+  NavState predictThrough(const NavState& state_i, double dt, const Eigen::Vector3d& gyro0,
+                          const Eigen::Vector3d& accel0, const Eigen::Vector3d& gyro1,
+                          const Eigen::Vector3d& accel1) const;
+
   /// The service's record of these deltas.
   PreintegratedDelta toDelta(Timestamp t0, Timestamp t1) const;
 
@@ -98,6 +108,19 @@ class Preintegration {
     double dt;
     Eigen::Vector3d gyro0, accel0, gyro1, accel1;
   };
+  // The mid-point step of the deltas over one interval from the current ΔR: propagate() and
+  // predictThrough() take the same numbers from here.
+  struct Step {
+    Eigen::Vector3d theta;  // ω̄ Δt
+    Eigen::Quaterniond dq_step, dq_next;
+    Eigen::Matrix3d R_k, R_k1;
+    Eigen::Vector3d a0, a1, a_mid;
+    double half_dt2;
+  };
+  Step step(const Interval& interval) const;
+  // predict() from given deltas over `sum_dt` (the bias correction with this one's Jacobian).
+  NavState predictFrom(const NavState& state_i, double sum_dt, const Eigen::Quaterniond& dq,
+                       const Eigen::Vector3d& dv, const Eigen::Vector3d& dp) const;
   void reset();
   void propagate(const Interval& interval);
 

@@ -1,7 +1,7 @@
 // Pre-integration against the exact motion of an analytic trajectory: the predicted state at
 // the end of an interval, its second-order convergence, the first-order bias correction
-// against re-integration, the bias Jacobians against finite differences, and the
-// re-integration trigger.
+// against re-integration, the bias Jacobians against finite differences, the re-integration
+// trigger, and the read-out through one more interval (predictThrough) against adding it.
 #include <gtest/gtest.h>
 
 #include "imu_buffer.h"
@@ -199,6 +199,37 @@ TEST(Preintegration, CovarianceGrowsAsTheContinuousModelSays) {
   const double expected = 1e-4 * T + 1e-6 * g * g * T * T * T / 3 + 1e-8 * g * g * std::pow(T, 5) / 20 +
                           1e-6 * T * T * T / 3;
   EXPECT_NEAR(P(3, 3), expected, 0.01 * expected);
+}
+
+TEST(Preintegration, PredictThroughOneMoreIntervalIsIntegrateThenPredictBitForBit) {
+  const AnalyticTrajectory traj;
+  const auto samples = readings(traj, fromSeconds(2.0), fromSeconds(2.5), 5'000'000);
+  const Eigen::Vector3d ba(0.02, -0.01, 0.03), bg(0.001, 0.002, -0.003);
+  // The state's biases off the linearisation point: the bias correction is part of the answer.
+  const NavState s0 = traj.nav(2.0, ba + Eigen::Vector3d(0.01, 0, 0), bg);
+  const ImuSample& a = samples[samples.size() - 2];
+  const ImuSample& b = samples.back();
+  for (const bool with_covariance : {false, true}) {
+    SCOPED_TRACE(with_covariance ? "with covariance" : "deltas only");
+    Preintegration pre(ImuNoise{}, ba, bg, with_covariance);
+    for (std::size_t k = 1; k + 1 < samples.size(); ++k) {
+      pre.integrate(toSeconds(samples[k].stamp - samples[k - 1].stamp), samples[k - 1].gyro_b,
+                    samples[k - 1].accel_b, samples[k].gyro_b, samples[k].accel_b);
+    }
+    for (const double dt : {0.0, 1e-6, 0.0021, toSeconds(b.stamp - a.stamp)}) {
+      Preintegration longer = pre;
+      longer.integrate(dt, a.gyro_b, a.accel_b, b.gyro_b, b.accel_b);
+      const NavState want = longer.predict(s0);
+      const int intervals = pre.intervals();
+      const NavState got = pre.predictThrough(s0, dt, a.gyro_b, a.accel_b, b.gyro_b, b.accel_b);
+      EXPECT_EQ(pre.intervals(), intervals) << "the interval was added";
+      EXPECT_EQ(got.p_w_b, want.p_w_b) << "dt = " << dt;
+      EXPECT_EQ(got.v_w, want.v_w) << "dt = " << dt;
+      EXPECT_EQ(got.q_w_b.coeffs(), want.q_w_b.coeffs()) << "dt = " << dt;
+      EXPECT_EQ(got.bias_accel, want.bias_accel);
+      EXPECT_EQ(got.bias_gyro, want.bias_gyro);
+    }
+  }
 }
 
 }  // namespace
