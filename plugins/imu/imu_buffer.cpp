@@ -72,6 +72,32 @@ void ImuBuffer::integrateBefore(Timestamp t, Preintegration& pre, ImuSample& las
   }
 }
 
+ImuBuffer::Walk::Walk(const ImuBuffer& buffer, Preintegration& pre, ImuSample& last)
+    : samples_(buffer.samples_), pre_(pre), last_(last) {
+  next_ = static_cast<std::size_t>(
+      std::upper_bound(samples_.begin(), samples_.end(), last.stamp,
+                       [](Timestamp s, const ImuSample& r) { return s < r.stamp; }) -
+      samples_.begin());
+}
+
+std::optional<ImuSample> ImuBuffer::Walk::advanceTo(Timestamp t) {
+  if (samples_.empty() || t < samples_.front().stamp || t > samples_.back().stamp) {
+    return std::nullopt;
+  }
+  // integrateBefore(t, pre_, last_) from the position kept.
+  for (; next_ < samples_.size() && samples_[next_].stamp < t; ++next_) {
+    const ImuSample& r = samples_[next_];
+    pre_.integrate(toSeconds(r.stamp - last_.stamp), last_.gyro_b, last_.accel_b, r.gyro_b,
+                   r.accel_b);
+    last_ = r;
+  }
+  // at(t): the readings before next_ are at or before last_.stamp <= t, so the first reading
+  // at or after t is next_ - 1 (when exactly at t) or next_ (it exists: t <= newest).
+  if (next_ > 0 && samples_[next_ - 1].stamp == t) return samples_[next_ - 1];
+  if (samples_[next_].stamp == t) return samples_[next_];
+  return lerp(samples_[next_ - 1], samples_[next_], t);
+}
+
 void ImuBuffer::dropBefore(Timestamp t) {
   while (samples_.size() >= 2 && samples_[1].stamp <= t) samples_.pop_front();
 }

@@ -51,6 +51,25 @@ class ImuBuffer {
   /// integration can so be extended as readings arrive instead of being redone from t0.
   void integrateBefore(Timestamp t, Preintegration& pre, ImuSample& last) const;
 
+  /// integrateBefore() and at() along non-decreasing times without a search per time (the
+  /// column times of a sweep: ImuPropagator::navStatesAt). Holds `pre` and `last` as
+  /// integrateBefore() takes them (last.stamp at or after the oldest reading) and a position
+  /// in the readings: valid while the buffer and those two are not changed otherwise.
+  class Walk {
+   public:
+    Walk(const ImuBuffer& buffer, Preintegration& pre, ImuSample& last);
+    /// For t at or after last.stamp and after the previous t: nothing when t is beyond the
+    /// newest reading (then nothing is integrated); else integrateBefore(t, pre, last), and
+    /// the reading at t, as at(t) gives it.
+    std::optional<ImuSample> advanceTo(Timestamp t);
+
+   private:
+    const std::deque<ImuSample>& samples_;
+    Preintegration& pre_;
+    ImuSample& last_;
+    std::size_t next_;  // the first reading after last_.stamp
+  };
+
   /// Drops the readings no longer needed for times at or after t (keeps the last one at or
   /// before t).
   void dropBefore(Timestamp t);

@@ -64,13 +64,8 @@ Timestamp ImuPropagator::coveredUntil() const {
   return buffer_.newest();
 }
 
-bool ImuPropagator::navStateAt(Timestamp t, NavSample& out) const {
-  Timestamp t0 = 0;
-  NavState s0;
-  if (!initial_ || !anchorFor(t, t0, s0)) return false;
-  const auto reading = buffer_.at(t);
-  if (!reading || !buffer_.covers(t0, t)) return false;
-  // Deltas only: propagation needs no covariance (the kernel may ask at every reading).
+ImuPropagator::PropagationCache* ImuPropagator::integrationFrom(
+    Timestamp t0, const NavState& s0, Timestamp t, std::optional<PropagationCache>& local) const {
   bool reusable = cache_ && cache_->t0 == t0 && cache_->bias_accel == s0.bias_accel &&
                   cache_->bias_gyro == s0.bias_gyro;
   if (reusable) {
@@ -78,39 +73,96 @@ bool ImuPropagator::navStateAt(Timestamp t, NavSample& out) const {
     const auto held = buffer_.at(cache_->last.stamp);
     reusable = held && held->gyro_b == cache_->last.gyro_b && held->accel_b == cache_->last.accel_b;
   }
-  std::optional<Preintegration> fresh;
-  const Preintegration* pre = nullptr;
-  if (reusable && t < cache_->last.stamp) {
+  if (reusable && t >= cache_->last.stamp) return &*cache_;
+  const auto first = buffer_.at(t0);
+  if (!first) return nullptr;
+  // Deltas only: propagation needs no covariance (the kernel may ask at every reading).
+  PropagationCache fresh{t0, s0.bias_accel, s0.bias_gyro, *first,
+                         Preintegration(noise_, s0.bias_accel, s0.bias_gyro, false)};
+  if (reusable) {
     // Earlier than the integration kept (a late measurement): integrate afresh, keep the cache.
-    fresh = buffer_.preintegrate(t0, t, noise_, s0.bias_accel, s0.bias_gyro, false);
-    if (!fresh) return false;
-    pre = &*fresh;
-  } else {
-    if (!reusable) {
-      const auto first = buffer_.at(t0);
-      if (!first) return false;
-      cache_ = PropagationCache{t0, s0.bias_accel, s0.bias_gyro, *first,
-                                Preintegration(noise_, s0.bias_accel, s0.bias_gyro, false)};
-    }
-    buffer_.integrateBefore(t, cache_->pre, cache_->last);
-    pre = &cache_->pre;
-    if (t > cache_->last.stamp) {
-      // The last interval, up to the reading at t, on a copy: the next call may go further.
-      fresh = cache_->pre;
-      fresh->integrate(toSeconds(t - cache_->last.stamp), cache_->last.gyro_b,
-                       cache_->last.accel_b, reading->gyro_b, reading->accel_b);
-      pre = &*fresh;
-    }
+    local = std::move(fresh);
+    return &*local;
   }
-  const NavState s = pre->predict(s0);
+  cache_ = std::move(fresh);
+  return &*cache_;
+}
+
+NavSample ImuPropagator::readOut(const PropagationCache& run, const NavState& s0, Timestamp t,
+                                 const ImuSample& reading) const {
+  // The last interval, up to the reading at t, is not added: the next time may go further.
+  const NavState s = t > run.last.stamp
+                         ? run.pre.predictThrough(s0, toSeconds(t - run.last.stamp),
+                                                  run.last.gyro_b, run.last.accel_b,
+                                                  reading.gyro_b, reading.accel_b)
+                         : run.pre.predict(s0);
+  NavSample out;
   out.stamp = t;
   out.T_w_b = Pose(s.p_w_b, s.q_w_b);
   out.v_w = s.v_w;
-  out.omega_b = reading->gyro_b - s.bias_gyro;
-  out.acc_w = s.q_w_b * (reading->accel_b - s.bias_accel) - Eigen::Vector3d(0, 0, kGravity);
+  out.omega_b = reading.gyro_b - s.bias_gyro;
+  out.acc_w = s.q_w_b * (reading.accel_b - s.bias_accel) - Eigen::Vector3d(0, 0, kGravity);
   out.bias_accel = s.bias_accel;
   out.bias_gyro = s.bias_gyro;
+  return out;
+}
+
+bool ImuPropagator::navStateAt(Timestamp t, NavSample& out) const {
+  Timestamp t0 = 0;
+  NavState s0;
+  if (!initial_ || !anchorFor(t, t0, s0)) return false;
+  const auto reading = buffer_.at(t);
+  if (!reading || !buffer_.covers(t0, t)) return false;
+  std::optional<PropagationCache> local;
+  PropagationCache* run = integrationFrom(t0, s0, t, local);
+  if (run == nullptr) return false;
+  buffer_.integrateBefore(t, run->pre, run->last);
+  out = readOut(*run, s0, t, *reading);
   return true;
+}
+
+std::size_t ImuPropagator::navStatesAt(const Timestamp* stamps, std::size_t count,
+                                       NavSample* out) const {
+  if (!initial_) return 0;
+  // The anchor of the current run of stamps, and the first keyframe stamp after the time it
+  // was looked up at: only from there can a later stamp have another anchor.
+  Timestamp t0 = 0;
+  NavState s0;
+  Timestamp next_keyframe = kTimestampMin;
+  std::optional<PropagationCache> local;
+  PropagationCache* run = nullptr;      // the integration from the anchor ...
+  std::optional<ImuBuffer::Walk> walk;  // ... and the walk along the readings that extends it
+  for (std::size_t i = 0; i < count; ++i) {
+    const Timestamp t = stamps[i];
+    if (i > 0 && t < stamps[i - 1]) return i;
+    if (i == 0 || t >= next_keyframe) {
+      Timestamp anchor = 0;
+      NavState s;
+      if (!anchorFor(t, anchor, s)) return i;
+      // A keyframe without blocks yet leaves the anchor as it was: the integration goes on.
+      if (!walk || anchor != t0 || s.bias_accel != s0.bias_accel ||
+          s.bias_gyro != s0.bias_gyro) {
+        walk.reset();
+        run = nullptr;
+      }
+      t0 = anchor;
+      s0 = s;
+      const auto next = std::upper_bound(
+          keyframes_.begin(), keyframes_.end(), t,
+          [](Timestamp a, const KeyframeInfo& k) { return a < k.stamp; });
+      next_keyframe = next == keyframes_.end() ? kTimestampMax : next->stamp;
+    }
+    if (!walk) {
+      if (!buffer_.covers(t0, t)) return i;
+      run = integrationFrom(t0, s0, t, local);
+      if (run == nullptr) return i;
+      walk.emplace(buffer_, run->pre, run->last);
+    }
+    const auto reading = walk->advanceTo(t);  // beyond the newest reading: nothing
+    if (!reading) return i;
+    out[i] = readOut(*run, s0, t, *reading);
+  }
+  return count;
 }
 
 bool ImuPropagator::preintegrate(Timestamp t0, Timestamp t1, PreintegratedDelta& out) const {

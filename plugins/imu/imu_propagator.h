@@ -26,7 +26,12 @@ namespace vilog::imu {
 /// afresh at every call), and rebuilt otherwise. The buffer's readings are only appended or
 /// dropped from the front, so what was integrated stays valid (a buffer whose readings were
 /// replaced is noticed: the reading the integration stopped at must still be there, unchanged).
-/// The cache makes navStateAt() a mutating call: the propagator is not thread-safe.
+/// navStatesAt() (a sweep's column times) goes through the same cache in one pass.
+///
+/// Thread safety: none, as ImuPropagation says. The cache makes the const calls navStateAt()
+/// and navStatesAt() mutating ones, so even two const calls at once race; the plugin's own
+/// calls (consume, emit) change the buffer and the keyframes. Everything runs on the kernel's
+/// run-loop thread; a consumer with a thread of its own serialises its calls with it.
 class ImuPropagator final : public ImuPropagation {
  public:
   ImuPropagator() = default;
@@ -59,6 +64,17 @@ class ImuPropagator final : public ImuPropagation {
 
   // --- ImuPropagation ---
   bool navStateAt(Timestamp t, NavSample& out) const override;
+  /// One pass: the anchor is looked up again only when a stamp reaches the next keyframe, the
+  /// integration from it advances once along the readings (the cache's, as navStateAt() uses
+  /// it), and each stamp is read out through its last, partial interval without adding it
+  /// (Preintegration::predictThrough: no copy per stamp). Each answer is navStateAt()'s, bit
+  /// for bit. The cache is used and left as navStateAt() uses it (extended, or rebuilt for a
+  /// new anchor; a run of stamps before what it holds is integrated apart, once).
+  std::size_t navStatesAt(const Timestamp* stamps, std::size_t count,
+                          NavSample* out) const override;
+  /// The newest buffered reading once the initial state exists; kTimestampMin before (and
+  /// with no readings). An upper end only: the plugin drops readings before its oldest
+  /// keyframe, which anchors everything after it.
   Timestamp coveredUntil() const override;
   bool preintegrate(Timestamp t0, Timestamp t1, PreintegratedDelta& out) const override;
 
@@ -80,6 +96,16 @@ class ImuPropagator final : public ImuPropagation {
     Preintegration pre;
   };
   mutable std::optional<PropagationCache> cache_;
+
+  // The integration to read time t out of, from the anchor (t0, s0): the cache when it holds
+  // this anchor at these biases and has not passed t (rebuilt when it holds another), else,
+  // when it has passed t, one started afresh in `local`. Null when the readings do not reach t0.
+  PropagationCache* integrationFrom(Timestamp t0, const NavState& s0, Timestamp t,
+                                    std::optional<PropagationCache>& local) const;
+  // The state at t from `run` integrated up to the newest reading before t: the last
+  // interval, up to `reading` = the reading at t, is read through, not added.
+  NavSample readOut(const PropagationCache& run, const NavState& s0, Timestamp t,
+                    const ImuSample& reading) const;
 };
 
 }  // namespace vilog::imu

@@ -1,7 +1,11 @@
 // ImuPropagator::navStateAt keeps its pre-integration from the anchor and extends it as later
 // times are asked (ImuBuffer::integrateBefore): every answer must be bit-identical to a fresh
 // integration from the anchor (ImuBuffer::preintegrate + predict), whatever the order of the
-// calls, and must follow the anchor when its stamp or biases change.
+// calls, and must follow the anchor when its stamp or biases change. navStatesAt (a sweep's
+// column times in one pass) must give navStateAt's answers bit for bit, switch anchors at the
+// keyframes, stop where navStateAt would refuse, and leave the cache correct; coveredUntil says
+// how far the answers reach.
+#include <algorithm>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -198,6 +202,229 @@ TEST_F(ImuPropagatorCache, ABufferWhoseReadingsWereReplacedIsIntegratedAfresh) {
   const Timestamp t = kStart + 700'000'003;
   ASSERT_TRUE(propagator_.navStateAt(t, got));
   expectIdentical(got, reference(propagator_.buffer(), kStart, initial_, t), t);
+}
+
+// ---------------------------------------------------------------- many stamps in one call
+
+// A window of several keyframes over the moving trajectory: estimates off the truth, each with
+// biases of its own, at stamps between readings and on one; and one keyframe the plugin was
+// told of whose blocks do not exist yet (the propagation passes over it).
+class ImuPropagatorSweep : public ImuPropagatorCache {
+ protected:
+  void SetUp() override {
+    ImuPropagatorCache::SetUp();
+    propagator_.setStates(&registry_);
+    for (const auto& [id, stamp] : keyframes_) {
+      if (id == kNoBlocks) {
+        propagator_.addKeyframe(KeyframeInfo{id, stamp});
+        continue;
+      }
+      const double k = static_cast<double>(id);
+      NavState s = trajectory_.nav(toSeconds(stamp), Eigen::Vector3d(0.01 * k, -0.02, 0.005 * k),
+                                   Eigen::Vector3d(-0.001, 0.0005 * k, 0.002));
+      s.p_w_b += Eigen::Vector3d(0.05 * k, -0.03, 0.02);
+      s.v_w += Eigen::Vector3d(0.01, 0.02 * k, -0.01);
+      put(id, s);
+      propagator_.addKeyframe(KeyframeInfo{id, stamp});
+    }
+  }
+
+  void put(KeyframeId id, const NavState& s) {
+    double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
+                      s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
+    double sb[9];
+    for (int k = 0; k < 3; ++k) {
+      sb[k] = s.v_w[k];
+      sb[3 + k] = s.bias_accel[k];
+      sb[6 + k] = s.bias_gyro[k];
+    }
+    const std::string pn = state_names::navPose(id), sn = state_names::navSpeedBias(id);
+    if (registry_.contains(pn)) {
+      std::copy(pose, pose + 7, registry_.find(pn));
+      std::copy(sb, sb + 9, registry_.find(sn));
+    } else {
+      registry_.create(pn, ManifoldKind::kPose, 0, pose, "kernel", id);
+      registry_.create(sn, ManifoldKind::kEuclidean, 9, sb, "kernel", id);
+    }
+  }
+
+  // The answer before any cache: a fresh integration from the anchor navStateAt uses.
+  NavSample expected(Timestamp t) const {
+    Timestamp t0 = 0;
+    NavState s0;
+    EXPECT_TRUE(propagator_.anchorFor(t, t0, s0));
+    return reference(propagator_.buffer(), t0, s0, t);
+  }
+
+  // `count` column times uniformly spread over [t, t + span] (integer ns, as a sweep has them).
+  static std::vector<Timestamp> columns(Timestamp t, Timestamp span, int count) {
+    std::vector<Timestamp> out;
+    for (int i = 0; i < count; ++i) out.push_back(t + (span * i) / (count - 1));
+    return out;
+  }
+
+  static constexpr KeyframeId kNoBlocks = 4;
+  const std::vector<std::pair<KeyframeId, Timestamp>> keyframes_ = {
+      {1, kStart + 300'000'017},  // between readings
+      {2, kStart + 600'000'000},  // on a reading
+      {3, kStart + 900'003'001},
+      {kNoBlocks, kStart + 1'050'000'000},
+      {5, kStart + 1'200'000'100}};
+  kernel::StateRegistryImpl registry_;
+};
+
+// Times of every kind: from the initial state up to keyframe 1 and across it, on readings,
+// between them, repeated, exactly at keyframe stamps, across the block-less keyframe, up to the
+// newest reading.
+std::vector<Timestamp> mixedStamps() {
+  std::vector<Timestamp> t = {kStart,                kStart + 5'000'000,     kStart + 5'000'000,
+                              kStart + 7'654'321,    kStart + 300'000'017,   kStart + 300'000'017,
+                              kStart + 600'000'000,  kStart + 600'000'001,   kStart + 900'003'000,
+                              kStart + 900'003'001,  kStart + 1'049'999'999, kStart + 1'050'000'000,
+                              kStart + 1'100'000'000, kStart + 1'200'000'100, kStart + 1'999'999'999,
+                              kStart + 2'000'000'000, kStart + 2'000'000'000};
+  for (Timestamp x = kStart + 250'000'000; x <= kStart + 350'000'000; x += 97'751) t.push_back(x);
+  for (Timestamp x = kStart + 1'040'000'000; x <= kStart + 1'210'000'000; x += 5'000'000) {
+    t.push_back(x);  // on readings
+  }
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+TEST_F(ImuPropagatorSweep, EachStampIsNavStateAtsAnswerBitForBit) {
+  for (const std::vector<Timestamp>& stamps :
+       {columns(kStart + 250'000'000, 100'000'000, 1024),    // a sweep across keyframe 1
+        columns(kStart + 1'000'000'000, 100'000'000, 1024),  // across the block-less one
+        mixedStamps()}) {
+    std::vector<NavSample> got(stamps.size());
+    ASSERT_EQ(propagator_.navStatesAt(stamps.data(), stamps.size(), got.data()), stamps.size());
+    // The SDK's default (navStateAt stamp by stamp) as the contract states it.
+    std::vector<NavSample> one_by_one(stamps.size());
+    ASSERT_EQ(propagator_.ImuPropagation::navStatesAt(stamps.data(), stamps.size(),
+                                                      one_by_one.data()),
+              stamps.size());
+    for (std::size_t i = 0; i < stamps.size(); ++i) {
+      expectIdentical(got[i], expected(stamps[i]), stamps[i]);
+      expectIdentical(got[i], one_by_one[i], stamps[i]);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+}
+
+TEST_F(ImuPropagatorSweep, TheAnchorSwitchesAtEachKeyframeWithBlocks) {
+  // Just before keyframe 2 the pose comes from keyframe 1's estimate, at keyframe 2 from its
+  // own (off the truth by 0.1 m east): the propagation steps there.
+  const std::vector<Timestamp> stamps = {kStart + 599'999'999, kStart + 600'000'000,
+                                         kStart + 1'050'000'001};
+  std::vector<NavSample> got(stamps.size());
+  ASSERT_EQ(propagator_.navStatesAt(stamps.data(), stamps.size(), got.data()), 3u);
+  const NavState kf2 = *propagator_.keyframeState(2), kf3 = *propagator_.keyframeState(3);
+  EXPECT_EQ(got[1].T_w_b.p, kf2.p_w_b);
+  EXPECT_EQ(got[1].bias_gyro, kf2.bias_gyro);
+  EXPECT_NE(got[0].bias_gyro, kf2.bias_gyro);
+  EXPECT_GT((got[1].T_w_b.p - got[0].T_w_b.p).norm(), 0.01);
+  // Past the block-less keyframe 4: still from keyframe 3.
+  EXPECT_EQ(got[2].bias_gyro, kf3.bias_gyro);
+}
+
+TEST_F(ImuPropagatorSweep, StopsAtTheFirstStampNavStateAtRefuses) {
+  const Timestamp newest = propagator_.coveredUntil();
+  ASSERT_EQ(newest, kStart + 2'000'000'000);
+  NavSample untouched;
+  untouched.stamp = -1;
+  auto run = [&](const std::vector<Timestamp>& stamps) {
+    std::vector<NavSample> out(stamps.size(), untouched);
+    const std::size_t n = propagator_.navStatesAt(stamps.data(), stamps.size(), out.data());
+    for (std::size_t i = 0; i < stamps.size(); ++i) {
+      if (i < n) {
+        expectIdentical(out[i], expected(stamps[i]), stamps[i]);
+      } else {
+        EXPECT_EQ(out[i].stamp, -1) << "out[" << i << "] written past the answered stamps";
+      }
+    }
+    return n;
+  };
+  // Past the newest reading: the answers end there (the newest reading itself is answered).
+  EXPECT_EQ(run({kStart + 1'900'000'000, newest, newest + 1, newest + 2}), 2u);
+  // A stamp that goes back ends the pass too, even when navStateAt would answer it.
+  EXPECT_EQ(run({kStart + 700'000'000, kStart + 800'000'000, kStart + 799'999'999,
+                 kStart + 900'000'000}),
+            2u);
+  // Before the initial state (and no keyframe): nothing.
+  EXPECT_EQ(run({kStart - 1, kStart}), 0u);
+  EXPECT_EQ(run({}), 0u);
+  // Not initialised: nothing, as navStateAt.
+  ImuPropagator empty;
+  empty.buffer() = propagator_.buffer();
+  const Timestamp t = kStart + 100'000'000;
+  NavSample out = untouched;
+  EXPECT_EQ(empty.navStatesAt(&t, 1, &out), 0u);
+  EXPECT_EQ(out.stamp, -1);
+}
+
+TEST_F(ImuPropagatorSweep, TheCacheStaysExactAcrossInterleavedCalls) {
+  // Single calls and sweeps in the order a run makes them: the kernel's schedule at the newest
+  // reading, a de-skew of an older sweep (before what the cache holds), GNSS fixes, the next
+  // sweep, a solve that moves keyframe 5's pose and biases, and so on.
+  NavSample one;
+  auto single = [&](Timestamp t) {
+    ASSERT_TRUE(propagator_.navStateAt(t, one));
+    expectIdentical(one, expected(t), t);
+  };
+  auto sweep = [&](Timestamp t) {
+    const std::vector<Timestamp> stamps = columns(t, 100'000'000, 1024);
+    std::vector<NavSample> got(stamps.size());
+    ASSERT_EQ(propagator_.navStatesAt(stamps.data(), stamps.size(), got.data()), stamps.size());
+    for (std::size_t i = 0; i < stamps.size(); i += 7) {
+      expectIdentical(got[i], expected(stamps[i]), stamps[i]);
+    }
+    expectIdentical(got.back(), expected(stamps.back()), stamps.back());
+  };
+  single(kStart + 1'500'000'000);
+  sweep(kStart + 1'250'000'003);  // keyframe 5's anchor, before the cache's reach
+  single(kStart + 1'500'000'001);
+  single(kStart + 1'600'000'000);
+  sweep(kStart + 1'550'000'000);  // starts before the cache's reach, ends after it
+  single(kStart + 1'640'000'000);
+  single(kStart + 1'700'000'000);
+  sweep(kStart + 1'700'000'000);  // from where the cache is
+  single(kStart + 1'650'000'000);
+  single(kStart + 1'850'000'000);
+  sweep(kStart + 1'150'000'000);  // across keyframe 5: the cache is rebuilt for each anchor
+  single(kStart + 1'860'000'000);
+  NavState kf5 = *propagator_.keyframeState(5);
+  kf5.p_w_b += Eigen::Vector3d(0.2, 0.1, -0.1);
+  kf5.bias_accel += Eigen::Vector3d(0.01, 0.0, -0.02);
+  put(5, kf5);
+  sweep(kStart + 1'800'000'000);
+  single(kStart + 1'900'000'000);
+  single(kStart + 1'200'000'100);
+  sweep(kStart + 1'900'000'000);
+  single(kStart + 2'000'000'000);
+}
+
+TEST_F(ImuPropagatorSweep, CoveredUntilIsTheNewestReadingOnceInitialised) {
+  ImuPropagator fresh;
+  EXPECT_EQ(fresh.coveredUntil(), kTimestampMin) << "no data";
+  fresh.buffer() = propagator_.buffer();
+  EXPECT_EQ(fresh.coveredUntil(), kTimestampMin) << "data, but no initial state";
+  fresh.setInitialState(kStart, initial_);
+  EXPECT_EQ(fresh.coveredUntil(), kStart + 2'000'000'000);
+  // What it promises: an answer at coveredUntil(), none after it.
+  NavSample out;
+  EXPECT_TRUE(fresh.navStateAt(fresh.coveredUntil(), out));
+  EXPECT_FALSE(fresh.navStateAt(fresh.coveredUntil() + 1, out));
+  // It follows the readings appended, and not the ones dropped from the front.
+  fresh.buffer().push(trajectory_.reading(kStart + 2'000'000'000 + kPeriod));
+  EXPECT_EQ(fresh.coveredUntil(), kStart + 2'000'000'000 + kPeriod);
+  fresh.buffer().dropBefore(kStart + 1'000'000'000);
+  EXPECT_EQ(fresh.coveredUntil(), kStart + 2'000'000'000 + kPeriod);
+  // It is the upper end only: an anchor whose readings were dropped gives no answer. The
+  // plugin drops readings only before its oldest keyframe, which anchors what follows it.
+  EXPECT_FALSE(fresh.navStateAt(fresh.coveredUntil(), out)) << "the initial state's readings";
+  fresh.setStates(&registry_);
+  fresh.addKeyframe(KeyframeInfo{5, keyframes_.back().second});
+  EXPECT_TRUE(fresh.navStateAt(fresh.coveredUntil(), out));
 }
 
 }  // namespace
