@@ -18,7 +18,8 @@ namespace vilog::imu {
 
 /// The `imu` sensor plugin (modality I): validates the IMU readings, initialises the
 /// navigation state (a static start detected from the data, or a configured initial state),
-/// offers the ImuPropagation service, and makes the pre-integration factors of the window
+/// offers the ImuPropagation service (ImuPropagator; not thread-safe, as the SDK says: its
+/// const calls update a cache), and makes the pre-integration factors of the window
 /// (docs/estimator_protocol.md, item 6):
 ///   - one ImuFactor between each pair of consecutive keyframes that has none yet, at the
 ///     current bias estimate of the older keyframe;
@@ -65,6 +66,9 @@ class ImuPlugin final : public SensorPlugin {
   Modality modality() const override { return modality::kImu; }
   void initialize(const SensorContext& context) override;
   void consume(const MeasurementData& measurement) override;
+  /// The newest valid reading consumed (its data is complete up to there), from the first
+  /// reading on. The service's coveredUntil() is the same once the initial state exists, and
+  /// kTimestampMin before (during a static start the readings are in, but nothing propagates).
   Timestamp readyUntil() const override;
   void onKeyframe(const KeyframeInfo& keyframe) override;
   void emit(WindowBatch& batch) override;

@@ -288,6 +288,61 @@ TEST_F(PluginFixture, DetectsAStaticStart) {
   EXPECT_FALSE(prop.navStateAt(fromSeconds(100.5), nav)) << "before the initial state";
 }
 
+// How far the service answers (coveredUntil) against how far the plugin's data is complete
+// (readyUntil): during the static start the readings are consumed (readyUntil follows them) but
+// nothing can be propagated yet; from the initial state on, both are the newest reading, and
+// navStateAt answers exactly up to it.
+TEST_F(PluginFixture, CoveredUntilWaitsForTheInitialStateThenFollowsTheReadings) {
+  make("{static_init: {min_duration_s: 1.0}}");
+  const auto service = services_.get<ImuPropagation>();
+  ASSERT_NE(service, nullptr);
+  EXPECT_EQ(service->coveredUntil(), kTimestampMin) << "no data";
+  const auto samples = staticStart(2.0, Eigen::Matrix3d(Eigen::Vector3d(1, -1, -1).asDiagonal()),
+                                   Eigen::Vector3d(0.002, -0.001, 0.0005), 11);
+  NavSample nav;
+  std::size_t k = 0;
+  for (; k < samples.size() && !plugin_->propagator()->initialized(); ++k) {
+    plugin_->consume(samples[k]);
+    EXPECT_EQ(plugin_->readyUntil(), samples[k].stamp);
+    if (!plugin_->propagator()->initialized()) {
+      ASSERT_EQ(service->coveredUntil(), kTimestampMin) << "before the initial state";
+    }
+  }
+  ASSERT_TRUE(plugin_->propagator()->initialized());
+  // Initialised by the reading that closed the static window, at its stamp.
+  EXPECT_EQ(plugin_->propagator()->initialStamp(), samples[k - 1].stamp);
+  EXPECT_EQ(service->coveredUntil(), samples[k - 1].stamp);
+  EXPECT_TRUE(service->navStateAt(service->coveredUntil(), nav));
+  for (const std::size_t end = k + 50; k < end; ++k) {
+    plugin_->consume(samples[k]);
+    ASSERT_EQ(service->coveredUntil(), samples[k].stamp);
+    ASSERT_EQ(service->coveredUntil(), plugin_->readyUntil());
+  }
+  EXPECT_TRUE(service->navStateAt(service->coveredUntil(), nav));
+  EXPECT_FALSE(service->navStateAt(service->coveredUntil() + 1, nav));
+  const Timestamp stamps[] = {service->coveredUntil() - 7'000'000, service->coveredUntil(),
+                              service->coveredUntil() + 1};
+  NavSample out[3];
+  EXPECT_EQ(service->navStatesAt(stamps, 3, out), 2u);
+  // A dropped reading (not finite) moves neither.
+  ImuSample bad = samples[k];
+  bad.accel_b.x() = std::numeric_limits<double>::infinity();
+  plugin_->consume(bad);
+  EXPECT_EQ(service->coveredUntil(), samples[k - 1].stamp);
+  EXPECT_EQ(plugin_->readyUntil(), samples[k - 1].stamp);
+}
+
+TEST_F(PluginFixture, CoveredUntilWithAGivenInitialStateStartsAtTheFirstReading) {
+  make(initialStateYaml(traj_.nav(1.0)));
+  const auto service = services_.get<ImuPropagation>();
+  EXPECT_EQ(service->coveredUntil(), kTimestampMin);
+  plugin_->consume(traj_.reading(fromSeconds(1.0)));
+  EXPECT_EQ(service->coveredUntil(), fromSeconds(1.0));
+  plugin_->consume(traj_.reading(fromSeconds(1.005)));
+  EXPECT_EQ(service->coveredUntil(), fromSeconds(1.005));
+  EXPECT_EQ(service->coveredUntil(), plugin_->readyUntil());
+}
+
 TEST(StaticInitializer, AttitudeOfALevelFrontRightDownBody) {
   // Level FRD with yaw 0: R_w_b = diag(1, −1, −1) (DESIGN.md).
   const Eigen::Quaterniond q =
