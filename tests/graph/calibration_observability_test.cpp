@@ -1,5 +1,6 @@
 // The local observability of the calibration states (eq. 18): rank and smallest eigenvalue of
-// Λ_θ, the Schur complement of the window's information onto the `calib/...` blocks.
+// Λ_θ, the Schur complement of the window's information onto the `calib/...` blocks (no calibration
+// prior here: σ₀ = 1, the eigenvalues are the information itself).
 #include <memory>
 #include <string>
 
@@ -13,6 +14,7 @@ namespace {
 TEST(CalibrationObservability, SchurComplementOntoCalibrationBlocks) {
   GraphOptions options;
   options.keyframe.max_interval = seconds(1.0);
+  options.calibration_hold_below = 0.1;  // below the 0.8 this window gives: nothing held
   GraphFixture f(options);
   auto s = f.addSensor("cam0", 'V');
   const double zero = 0.0;
@@ -45,6 +47,7 @@ TEST(CalibrationObservability, FeaturesEliminatedOneByOneGiveTheDenseResult) {
   // by one and then x must equal the dense Schur complement onto dt.
   GraphOptions options;
   options.keyframe.max_interval = seconds(1.0);
+  options.calibration_hold_below = 0.1;
   GraphFixture f(options);
   auto s = f.addSensor("cam0", 'V');
   const double zero = 0.0;

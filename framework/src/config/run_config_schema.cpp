@@ -127,6 +127,19 @@ ParamSchema runConfigSchema() {
                           .range(0, 180)
                           .unit("deg"),
                   }),
+              ParamSpec::map(
+                  "calibration",
+                  "calibration observability (eq. 18): each window, the directions of a "
+                  "sensor's calibration whose information (scaled by its prior's sigma) is "
+                  "below hold_below are held in that window",
+                  {
+                      ParamSpec::real("hold_below",
+                                      "scaled eigenvalue of the window's calibration "
+                                      "information below which a direction is held (1: the "
+                                      "data says less than the prior)")
+                          .withDefault("1.0")
+                          .range(0, 1e12),
+                  }),
           }),
       ParamSpec::any("policy",
                      "the culling policy: `plugin` (default chi2) and the policy's parameters")

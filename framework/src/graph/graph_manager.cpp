@@ -12,11 +12,13 @@
 #include <Eigen/Eigenvalues>
 #include <spdlog/spdlog.h>
 
+#include "graph/calibration_observability.h"
 #include "graph/factor_cost_function.h"
 #include "graph/graph_batches.h"
 #include "graph/linear_system.h"
 #include "graph/topology.h"
 #include "plugin_host/plugin_call.h"
+#include "state/held_directions_manifold.h"
 #include "state/problem_options.h"
 #include "state/state_registry.h"
 #include "vilog/parameters.h"
@@ -544,49 +546,91 @@ std::vector<KeyframeEstimate> GraphManager::windowEstimates() const {
   return out;
 }
 
+namespace {
+
+// A per-keyframe camera offset `calib/<cam>/dt/<kf>`: exempt from the observability hold (each
+// alone is weakly observed; its random walk carries it).
+bool isPerKeyframeOffset(const std::string& name) {
+  const std::size_t at = name.rfind("/dt/");
+  return startsWith(name, "calib/") && at != std::string::npos && at + 4 < name.size() &&
+         name.find_first_not_of("0123456789", at + 4) == std::string::npos;
+}
+
+}  // namespace
+
 void GraphManager::computeObservability(WindowRecord& record) {
   record.calib_rank = -1;
   record.calib_min_eigenvalue = 0.0;
-  // Order: features (uncoupled with one another: eliminated one by one), the other states,
-  // then the calibration states Λ_θ is about.
-  std::vector<std::string> features;
-  std::vector<std::string> calib;
-  std::vector<std::string> others;
-  for (const std::string& name : states_.names()) {
-    if (!in_problem_.count(name)) continue;
+  observability_.clear();
+  held_manifolds_.clear();
+  ObservabilityProblem problem;
+  problem.hold_below = options_.calibration_hold_below;
+  std::set<std::string> theta;
+  for (const std::string& name : in_problem_) {
     const BlockInfo* info = states_.info(name);
-    if (info->status != BlockStatus::kActive) continue;
-    if (startsWith(name, "calib/")) {
-      calib.push_back(name);
-    } else if (startsWith(name, "feat/")) {
-      features.push_back(name);
+    if (info == nullptr || info->status != BlockStatus::kActive) continue;
+    if (startsWith(name, "calib/") && !isPerKeyframeOffset(name)) {
+      problem.calibration[info->owner].push_back(name);
+      theta.insert(name);
     } else {
-      others.push_back(name);
+      problem.variables.push_back(name);
     }
   }
-  if (calib.empty()) return;
-  std::vector<const Factor*> factors;
-  for (const auto& [id, entry] : factors_.active()) factors.push_back(entry.factor.get());
-  std::vector<std::string> order = features;
-  order.insert(order.end(), others.begin(), others.end());
-  order.insert(order.end(), calib.begin(), calib.end());
-  LinearSystem system;
-  linearize(factors, states_, order, system);
-  Eigen::MatrixXd H = system.H;
-  Eigen::VectorXd g = system.g;
-  int m = 0;  // dimensions still to eliminate before Λ_θ
-  for (std::size_t i = 0; i < features.size() + others.size(); ++i) m += system.tangent_sizes[i];
-  if (!features.empty() && eliminateUncoupledBlocks(system, static_cast<int>(features.size()),
-                                                    options_.eigen_threshold, H, g)) {
-    for (std::size_t i = 0; i < features.size(); ++i) m -= system.tangent_sizes[i];
+  if (theta.empty()) return;
+  for (const auto& [id, entry] : factors_.active()) {
+    const Factor* f = entry.factor.get();
+    if (f->modality() != modality::kPrior) {
+      problem.measurement_factors.push_back(f);
+      continue;
+    }
+    if (entry.owner == kKernelOwner) continue;  // the marginalisation prior
+    const bool only_calibration = std::all_of(f->blocks().begin(), f->blocks().end(),
+                                              [&](const std::string& b) { return theta.count(b); });
+    if (only_calibration) problem.prior_factors.push_back(f);
   }
-  Eigen::MatrixXd lambda;
-  Eigen::VectorXd unused;
-  schurComplement(H, g, m, options_.eigen_threshold, lambda, unused);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(lambda, Eigen::EigenvaluesOnly);
-  const Eigen::VectorXd values = eig.eigenvalues();
-  record.calib_rank = static_cast<int>((values.array() > options_.observability_threshold).count());
-  record.calib_min_eigenvalue = values.size() ? values.minCoeff() : 0.0;
+  try {
+    observability_ = computeCalibrationObservability(problem, states_);
+  } catch (const std::exception& e) {
+    warn("window " + std::to_string(window_index_) + ": calibration observability failed: " +
+         e.what());
+    observability_.clear();
+    return;
+  }
+  record.calib_rank = 0;
+  record.calib_min_eigenvalue = std::numeric_limits<double>::infinity();
+  for (const SensorObservability& s : observability_) {
+    const CalibrationObservability& r = s.result;
+    record.calib_rank += r.rank;
+    for (double v : r.eigenvalues) record.calib_min_eigenvalue = std::min(record.calib_min_eigenvalue, v);
+    std::vector<double> held(r.held.begin(), r.held.end());
+    record.calibration.push_back({r.sensor + ".calib_rank", {static_cast<double>(r.rank)}});
+    record.calibration.push_back({r.sensor + ".calib_eigenvalues", r.eigenvalues});
+    record.calibration.push_back({r.sensor + ".calib_held", held});
+    record.calibration.push_back({r.sensor + ".calib_directions", r.directions});
+    // Hold the directions the window cannot observe: per block, a manifold over the free
+    // directions, or the block constant when nothing of it is free (still evaluated: the next
+    // window's Λ_θ sees it, so motion releases it).
+    for (std::size_t b = 0; b < r.blocks.size(); ++b) {
+      const Eigen::MatrixXd free = freeBasisOfBlock(s, b);
+      double* values = states_.find(r.blocks[b]);
+      if (free.cols() == s.sizes[b]) continue;
+      if (free.cols() == 0) {
+        problem_->SetParameterBlockConstant(values);
+        continue;
+      }
+      held_manifolds_.push_back(
+          std::make_unique<HeldDirectionsManifold>(*states_.manifold(r.blocks[b]), free));
+      problem_->SetManifold(values, held_manifolds_.back().get());
+    }
+  }
+}
+
+std::optional<CalibrationObservability> GraphManager::calibrationObservability(
+    const std::string& sensor) const {
+  for (const SensorObservability& s : observability_) {
+    if (s.result.sensor == sensor) return s.result;
+  }
+  return std::nullopt;
 }
 
 void GraphManager::marginalizeOldest(WindowResult& result) {
@@ -742,6 +786,9 @@ WindowResult GraphManager::solveWindow() {
     }
   }
   reapplyStatus();
+  // Λ_θ of this window's measurements, before the first stage: what it cannot observe is held
+  // in both stages (reapplyStatus() gives every block its own manifold and status back first).
+  computeObservability(record);
   countFactors(record.factors_before);
   // The first window after a world-frame change converges before the policy judges it.
   judged_loss_->Reset(first_stage_loss_.get(), ceres::DO_NOT_TAKE_OWNERSHIP);
@@ -765,7 +812,6 @@ WindowResult GraphManager::solveWindow() {
   record.newest_stamp = keyframes_.newest().stamp;
   record.newest = estimateOf(keyframes_.newest());
   record.topology = topologyOfNewest();
-  computeObservability(record);
 
   while (static_cast<int>(keyframes_.size()) > options_.window) marginalizeOldest(result);
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "graph/calibration_observability.h"
 #include "graph/factor_set.h"
 #include "graph/graph_options.h"
 #include "graph/keyframe_set.h"
@@ -20,6 +21,7 @@
 #include "vilog/service.h"
 
 namespace ceres {
+class Manifold;
 class Problem;
 }  // namespace ceres
 
@@ -92,6 +94,8 @@ class GraphManager final : public vilog::GraphAccess {
   }
   bool isActive(FactorId id) const override { return factors_.isActive(id); }
   bool isDegraded(const std::string& sensor, KeyframeId keyframe) const override;
+  std::optional<CalibrationObservability> calibrationObservability(
+      const std::string& sensor) const override;
   WorldFrame worldFrame() const override { return world_; }
   /// See GraphAccess: refused once the world is ENU, for a rotation not about z (by more than
   /// 1e-9 rad), a non-finite T, or while a plugin's prior on a nav block is in the window.
@@ -204,6 +208,10 @@ class GraphManager final : public vilog::GraphAccess {
   std::vector<Modality> failed_modalities_;
   std::vector<Pose> world_transforms_;
   WorldFrame world_;
+  // This window's calibration observability, and the manifolds that hold its unobservable
+  // directions (alive while the problem uses them: replaced at the next window).
+  std::vector<SensorObservability> observability_;
+  std::vector<std::unique_ptr<ceres::Manifold>> held_manifolds_;
   // Frames declared degraded (keyframe, sensor), kept until the keyframe leaves the window.
   std::set<std::pair<KeyframeId, std::string>> degraded_;
 };

@@ -29,6 +29,10 @@ GraphOptions graphOptionsFromConfig(const YAML::Node& estimator) {
   if (const YAML::Node n = findChild(keyframe, "min_rotation_deg")) {
     options.keyframe.min_rotation_rad = n.as<double>() * M_PI / 180.0;
   }
+  const YAML::Node calibration = findChild(estimator, "calibration");
+  if (const YAML::Node n = findChild(calibration, "hold_below")) {
+    options.calibration_hold_below = n.as<double>();
+  }
   return options;
 }
 

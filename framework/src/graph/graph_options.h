@@ -40,7 +40,10 @@ struct KeyframeOptions {
 ///                     same scale culled 9 and was 3.5x slower). D and the second stage stay as
 ///                     Algorithm 1 has them: no loss.
 ///   eigen_threshold   eigenvalues of the Schur complement below it are dropped (as VINS-Mono).
-///   observability_threshold  an eigenvalue of Λ_θ above it counts toward its rank (eq. 18).
+///   calibration_hold_below  scaled eigenvalues of a sensor's Λ_θ (eq. 18, scaled by the
+///                     calibration prior's σ) below it are held in that window, and the rank
+///                     counts those at or above it (`estimator.calibration.hold_below`): 1 holds
+///                     what the window's data tells less about than the prior does.
 struct GraphOptions {
   int window = 20;
   int lm_iterations_first = 4;
@@ -55,7 +58,7 @@ struct GraphOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   double eigen_threshold = 1e-8;
-  double observability_threshold = 1e-6;
+  double calibration_hold_below = 1.0;
 };
 
 /// Reads the validated `estimator:` node (validateRunConfig filled the defaults); absent keys

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "vilog/calibration_observability.h"
 #include "vilog/export.h"
 #include "vilog/factor.h"
 #include "vilog/ids.h"
@@ -44,6 +45,15 @@ class VILOG_API GraphAccess {
   /// earlier window). A degraded frame stays degraded: the kernel refuses that sensor's later
   /// factors on that keyframe, so a plugin need not offer them.
   virtual bool isDegraded(const std::string& sensor, KeyframeId keyframe) const = 0;
+
+  /// What this window's measurements tell about `sensor`'s calibration (eq. 18: rank, scaled
+  /// eigenvalues, the directions the kernel holds in this window), computed after emit() and
+  /// before the solve; nothing when the sensor estimates no calibration block or before the
+  /// first window.
+  virtual std::optional<CalibrationObservability> calibrationObservability(
+      const std::string& /*sensor*/) const {
+    return std::nullopt;
+  }
 
   /// What the world frame is now (gravity-aligned from the IMU's start, or ENU at an origin).
   virtual WorldFrame worldFrame() const = 0;

@@ -1,0 +1,233 @@
+#include "graph/calibration_observability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include "graph/linear_system.h"
+#include "state/state_registry.h"
+
+namespace vilog::kernel {
+namespace {
+
+bool isFeature(const std::string& name) { return name.compare(0, 5, "feat/") == 0; }
+
+// Union-find over feature indices: features that share a factor are eliminated together.
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// X = A⁻ B for a symmetric positive semi-definite A through a pivoted LDLᵀ whose pivots below
+// `relative` × the largest count as zero: a generalised inverse. For the Schur complement of a
+// PSD matrix the result does not depend on which generalised inverse is used (range(B) ⊆ range(A)),
+// so the gauge of A drops out.
+Eigen::MatrixXd solveGeneralized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                 double relative) {
+  if (A.rows() == 0) return Eigen::MatrixXd::Zero(0, B.cols());
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  const Eigen::VectorXd d = ldlt.vectorD();
+  const double largest = d.cwiseAbs().maxCoeff();
+  Eigen::MatrixXd X = ldlt.transpositionsP() * B;
+  ldlt.matrixL().solveInPlace(X);
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (d[i] > relative * largest && d[i] > 0.0) {
+      X.row(i) /= d[i];
+    } else {
+      X.row(i).setZero();
+    }
+  }
+  ldlt.matrixU().solveInPlace(X);
+  return ldlt.transpositionsP().transpose() * X;
+}
+
+// The Schur complement of the last `keep` dimensions: H_kk − H_ke H_ee⁻ H_ek.
+Eigen::MatrixXd schurKeepLast(const Eigen::MatrixXd& H, int keep) {
+  const int e = static_cast<int>(H.rows()) - keep;
+  if (e == 0) return H;
+  const Eigen::MatrixXd X =
+      solveGeneralized(H.topLeftCorner(e, e), H.topRightCorner(e, keep), 1e-10);
+  return H.bottomRightCorner(keep, keep) - H.bottomLeftCorner(keep, e) * X;
+}
+
+constexpr double kPivotRelative = 1e-10;
+
+}  // namespace
+
+std::vector<SensorObservability> computeCalibrationObservability(
+    const ObservabilityProblem& problem, const StateRegistryImpl& registry) {
+  std::vector<SensorObservability> out;
+  if (problem.calibration.empty()) return out;
+
+  // The dense system over η (non-feature variables) then Θ (every sensor's θ, sensor by sensor).
+  std::vector<std::string> order;
+  std::vector<std::string> features;
+  for (const std::string& name : problem.variables) {
+    (isFeature(name) ? features : order).push_back(name);
+  }
+  const std::size_t eta_blocks = order.size();
+  for (const auto& [sensor, blocks] : problem.calibration) order.insert(order.end(), blocks.begin(), blocks.end());
+  std::map<std::string, int> offset_of;
+  int dim = 0;
+  for (const std::string& name : order) {
+    offset_of[name] = dim;
+    dim += registry.info(name)->tangent_size;
+  }
+  int eta_dim = 0;
+  for (std::size_t i = 0; i < eta_blocks; ++i) eta_dim += registry.info(order[i])->tangent_size;
+  const int theta_dim = dim - eta_dim;
+  if (theta_dim == 0) return out;
+
+  // Factors without a feature go straight in; the others are grouped by coupled features.
+  std::map<std::string, int> feature_index;
+  for (std::size_t i = 0; i < features.size(); ++i) feature_index[features[i]] = static_cast<int>(i);
+  std::vector<int> parent(features.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<const Factor*> plain;
+  std::vector<std::pair<int, const Factor*>> on_features;  // (a feature it touches, factor)
+  for (const Factor* f : problem.measurement_factors) {
+    int first = -1;
+    for (const std::string& b : f->blocks()) {
+      const auto it = feature_index.find(b);
+      if (it == feature_index.end()) continue;
+      if (first < 0) {
+        first = it->second;
+      } else {
+        parent[findRoot(parent, it->second)] = findRoot(parent, first);
+      }
+    }
+    if (first < 0) {
+      plain.push_back(f);
+    } else {
+      on_features.emplace_back(first, f);
+    }
+  }
+  LinearSystem system;
+  linearize(plain, registry, order, system);
+  Eigen::MatrixXd H = std::move(system.H);
+
+  // Sparse elimination: each feature group's own small system, its features Schur-eliminated,
+  // the rest scattered into H.
+  std::map<int, std::vector<const Factor*>> groups;
+  for (const auto& [feature, f] : on_features) groups[findRoot(parent, feature)].push_back(f);
+  for (const auto& [root, factors] : groups) {
+    std::vector<std::string> local;  // the group's features first, then the blocks of H
+    std::vector<std::string> connected;
+    for (const Factor* f : factors) {
+      for (const std::string& b : f->blocks()) {
+        const bool feature = feature_index.count(b) != 0;
+        std::vector<std::string>& list = feature ? local : connected;
+        if (!feature && !offset_of.count(b)) continue;  // held fixed
+        if (std::find(list.begin(), list.end(), b) == list.end()) list.push_back(b);
+      }
+    }
+    int feature_dim = 0;
+    for (const std::string& b : local) feature_dim += registry.info(b)->tangent_size;
+    local.insert(local.end(), connected.begin(), connected.end());
+    LinearSystem group;
+    linearize(factors, registry, local, group);
+    const int keep = group.dim() - feature_dim;
+    const Eigen::MatrixXd reduced = schurKeepLast(group.H, keep);
+    // Scatter into H.
+    int at = 0;
+    for (const std::string& a : connected) {
+      const int sa = registry.info(a)->tangent_size;
+      int bt = 0;
+      for (const std::string& b : connected) {
+        const int sb = registry.info(b)->tangent_size;
+        H.block(offset_of[a], offset_of[b], sa, sb) += reduced.block(at, bt, sa, sb);
+        bt += sb;
+      }
+      at += sa;
+    }
+  }
+
+  // Λ_Θ: η eliminated through a generalised inverse.
+  const Eigen::MatrixXd lambda_all = schurKeepLast(0.5 * (H + H.transpose()), theta_dim);
+
+  // The scale: the calibration priors' information diagonal.
+  LinearSystem priors;
+  std::vector<std::string> theta_order(order.begin() + static_cast<std::ptrdiff_t>(eta_blocks), order.end());
+  linearize(problem.prior_factors, registry, theta_order, priors);
+
+  int sensor_first = 0;
+  for (const auto& [sensor, blocks] : problem.calibration) {
+    SensorObservability s;
+    s.result.sensor = sensor;
+    s.result.blocks = blocks;
+    int n = 0;
+    for (const std::string& b : blocks) {
+      s.offsets.push_back(n);
+      s.sizes.push_back(registry.info(b)->tangent_size);
+      n += s.sizes.back();
+    }
+    s.result.tangent_size = n;
+    // This sensor's θ with the other sensors' calibration eliminated: move it last.
+    std::vector<int> perm;
+    for (int i = 0; i < theta_dim; ++i) {
+      if (i < sensor_first || i >= sensor_first + n) perm.push_back(i);
+    }
+    for (int i = 0; i < n; ++i) perm.push_back(sensor_first + i);
+    Eigen::MatrixXd permuted(theta_dim, theta_dim);
+    for (int r = 0; r < theta_dim; ++r) {
+      for (int c = 0; c < theta_dim; ++c) permuted(r, c) = lambda_all(perm[r], perm[c]);
+    }
+    const Eigen::MatrixXd lambda = schurKeepLast(permuted, n);
+    s.sigma = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) {
+      const double info = priors.H(sensor_first + i, sensor_first + i);
+      if (info > 0.0 && std::isfinite(info)) s.sigma[i] = 1.0 / std::sqrt(info);
+    }
+    const Eigen::MatrixXd scaled = s.sigma.asDiagonal() * lambda * s.sigma.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (scaled + scaled.transpose()));
+    s.result.eigenvalues.resize(n);
+    s.result.directions.resize(static_cast<std::size_t>(n) * n);
+    s.result.held.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double value = eig.eigenvalues()[i];
+      s.result.eigenvalues[i] = value;
+      for (int k = 0; k < n; ++k) s.result.directions[static_cast<std::size_t>(i) * n + k] = eig.eigenvectors()(k, i);
+      const bool held = !(value >= problem.hold_below);
+      s.result.held[i] = held ? 1 : 0;
+      if (!held) ++s.result.rank;
+    }
+    out.push_back(std::move(s));
+    sensor_first += n;
+  }
+  return out;
+}
+
+Eigen::MatrixXd freeBasisOfBlock(const SensorObservability& observability, std::size_t index) {
+  const CalibrationObservability& r = observability.result;
+  const int first = observability.offsets.at(index);
+  const int size = observability.sizes.at(index);
+  const int n = r.tangent_size;
+  // The held directions' parts in this block (scaled coordinates).
+  std::vector<Eigen::VectorXd> parts;
+  for (int i = 0; i < n; ++i) {
+    if (!r.held[i]) continue;
+    Eigen::VectorXd part(size);
+    for (int k = 0; k < size; ++k) part[k] = r.directions[static_cast<std::size_t>(i) * n + first + k];
+    if (part.norm() > 1e-6) parts.push_back(part);
+  }
+  Eigen::MatrixXd free_z;
+  if (parts.empty()) {
+    free_z = Eigen::MatrixXd::Identity(size, size);
+  } else {
+    Eigen::MatrixXd held(size, static_cast<Eigen::Index>(parts.size()));
+    for (std::size_t j = 0; j < parts.size(); ++j) held.col(static_cast<Eigen::Index>(j)) = parts[j];
+    // An orthonormal basis of the whole space whose first columns span the held parts.
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(held);
+    const Eigen::Index rank = qr.rank();
+    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(size, size);
+    free_z = Q.rightCols(size - rank);
+  }
+  return observability.sigma.segment(first, size).asDiagonal() * free_z;
+}
+
+}  // namespace vilog::kernel
