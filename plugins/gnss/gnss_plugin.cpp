@@ -30,6 +30,17 @@ std::string fmt(double value, int decimals = 3) {
   return buffer;
 }
 
+std::string describe(const GeodeticPoint& p) {
+  return "(lat " + fmt(p.lat_deg, 9) + " deg, lon " + fmt(p.lon_deg, 9) + " deg, h " +
+         fmt(p.h_m, 3) + " m)";
+}
+
+// The same origin, to the kernel's tolerance (GraphManager::declareWorldEnu).
+bool sameOrigin(const GeodeticPoint& a, const GeodeticPoint& b) {
+  return std::abs(a.lat_deg - b.lat_deg) < 1e-9 && std::abs(a.lon_deg - b.lon_deg) < 1e-9 &&
+         std::abs(a.h_m - b.h_m) < 1e-6;
+}
+
 double readReal(const YAML::Node& params, const char* key, double fallback,
                 const std::string& prefix) {
   const YAML::Node node = params[key];
@@ -119,7 +130,8 @@ ParamSchema GnssPlugin::parameters() const {
           .range(-10.0, 10.0)
           .unit("s"),
       ParamSpec::any("origin",
-                     "ENU origin: first_fix, or {lat_deg, lon_deg, h_m} (WGS-84, ellipsoidal)")
+                     "ENU origin: first_fix, or {lat_deg, lon_deg, h_m} (WGS-84, ellipsoidal); "
+                     "a receiver that joins a world already ENU takes the world's")
           .withDefault("first_fix"),
       ParamSpec::real("keyframe_tolerance_s",
                       "a keyframe within this of the fix's time is reused, else one is made at it")
@@ -127,8 +139,9 @@ ParamSchema GnssPlugin::parameters() const {
           .range(0.0, 1.0)
           .unit("s"),
       ParamSpec::boolean("align_heading",
-                         "align the estimator's yaw to ENU from the GNSS track before any factor "
-                         "(false: the world frame is ENU already)")
+                         "align the estimator's yaw to ENU from the GNSS track before any factor, "
+                         "unless the world is ENU already (then join it); false: declare the "
+                         "world ENU at `origin` from the start")
           .withDefault("true"),
       ParamSpec::real("heading_min_track_m", "horizontal track span needed for the alignment")
           .withDefault("20.0")
@@ -223,7 +236,7 @@ void GnssPlugin::configure(const YAML::Node& params, const PluginContext& contex
   pending_.clear();
   history_.clear();
   last_stamp_.reset();
-  aligned_ = !options_.align_heading;
+  role_ = WorldRole::kWaiting;
   prior_emitted_ = false;
   yaw_rad_ = 0.0;
   fit_rms_m_ = 0.0;
@@ -248,6 +261,89 @@ void GnssPlugin::initialize(const SensorContext& context) {
     context_.states->create(leverArmBlock(), ManifoldKind::kEuclidean, 3, options_.lever_arm.data(),
                             name_);
   }
+  // align_heading: false with a configured origin: the world is ENU from the start.
+  syncWorld();
+}
+
+void GnssPlugin::syncWorld() {
+  if (role_ != WorldRole::kWaiting) return;
+  if (context_.graph == nullptr) {
+    // No graph to ask (a plugin driven on its own): align_heading: false is taken as said.
+    if (!options_.align_heading) role_ = WorldRole::kDeclared;
+    return;
+  }
+  const WorldFrame world = context_.graph->worldFrame();
+  if (world.enu) {
+    joinWorld(world.origin);
+  } else if (!options_.align_heading && enu_.origin()) {
+    declareWorld(*enu_.origin());  // first_fix: once the first valid fix has set it
+  }
+}
+
+void GnssPlugin::declareWorld(const GeodeticPoint& origin) {
+  const WorldFrame world = context_.graph->worldFrame();
+  if (!world.enu && context_.graph->declareWorldEnu(origin)) {
+    role_ = WorldRole::kDeclared;
+    info("align_heading: false: the world frame is declared ENU at " + describe(origin));
+    return;
+  }
+  const WorldFrame now = context_.graph->worldFrame();
+  if (!now.enu) {
+    // Neither declared nor ENU: nothing to join; retried at the next consume() or emit().
+    warn("align_heading: false: the graph refused to declare the world ENU at " +
+         describe(origin) + "; retrying");
+    return;
+  }
+  joinWorld(now.origin);
+}
+
+void GnssPlugin::joinWorld(const GeodeticPoint& world_origin) {
+  // Its own origin: configured, or its first fix (when one came already).
+  const std::optional<GeodeticPoint> own = options_.origin ? options_.origin : enu_.origin();
+  const std::string own_text =
+      own ? describe(*own) + (options_.origin ? "" : " (its first fix)") : "its first fix";
+  const std::string already = ", but the world frame is ENU at " + describe(world_origin) +
+                              " already (another receiver aligned or declared it): this "
+                              "receiver joins that origin";
+  if (!options_.align_heading && !(own && sameOrigin(*own, world_origin))) {
+    warn("align_heading: false declares the world ENU at " + own_text + already);
+  } else if (options_.origin && !sameOrigin(*options_.origin, world_origin)) {
+    warn("configured origin " + own_text + already);  // a first_fix origin is no claim
+  }
+  enu_ = EnuConverter(world_origin);
+  // The fixes on keyframes already in the window are not used: the world was fitted without
+  // them, and all at once beside the aligning receiver's fixes of the same keyframes, the fixes
+  // of a receiver whose lever arm is off would split the difference with them, and the policy
+  // would cull both receivers' (urban IG 300 s, gnss1's lever arm told 0.6 m off: all 42 fixes
+  // of the alignment window culled, GNSS lost for 210 of 299 windows, ATE 126 m; without them
+  // 0.023 m). From the next keyframe on, each fix is judged against an estimate that the
+  // world's fixes hold already. The fixes still waiting for their keyframe are converted again.
+  std::size_t unused = 0;
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->keyframe != kNoKeyframe) {
+      it = pending_.erase(it);
+      ++unused;
+      continue;
+    }
+    it->p_enu = enu_.toEnu(it->geodetic);
+    ++it;
+  }
+  // The antenna positions of fixes whose keyframe left are in the old world frame, and only
+  // an alignment of this receiver's own would use them.
+  history_.clear();
+  role_ = WorldRole::kJoined;
+  info("joins the ENU world frame at " + describe(world_origin) +
+       ", aligned or declared by another receiver: no alignment of its own; its fixes become "
+       "factors from the next keyframe on (" + std::to_string(unused) +
+       " on keyframes already in the window not used)");
+}
+
+void GnssPlugin::onWorldTransform(const Pose& /*T_new_old*/) {
+  // Its own alignment: tryAlign() records it when transformWorld() returns. Once aligned,
+  // declared or joined it keeps nothing in world coordinates (its fixes are ENU).
+  if (in_transform_ || role_ != WorldRole::kWaiting || context_.graph == nullptr) return;
+  const WorldFrame world = context_.graph->worldFrame();
+  if (world.enu) joinWorld(world.origin);
 }
 
 Eigen::Vector3d GnssPlugin::leverArm() const {
@@ -300,12 +396,14 @@ void GnssPlugin::consume(const MeasurementData& measurement) {
     assignKeyframes();
     return;
   }
-  const bool first = !enu_.hasOrigin();
-  const Eigen::Vector3d p_enu = enu_.toEnu(point);
-  if (first) {
+  syncWorld();  // the world may be ENU already: then this fix is converted at its origin
+  if (!enu_.hasOrigin()) {
+    enu_.toEnu(point);  // first_fix: this fix is the origin
     info("ENU origin set to the first fix: lat " + fmt(point.lat_deg, 9) + " deg, lon " +
          fmt(point.lon_deg, 9) + " deg, h " + fmt(point.h_m, 3) + " m");
+    syncWorld();  // align_heading: false: the world is declared ENU at it
   }
+  const Eigen::Vector3d p_enu = enu_.toEnu(point);
   if (!p_enu.allFinite()) {
     warn(at + "its ENU position is not finite");
     return;
@@ -313,6 +411,7 @@ void GnssPlugin::consume(const MeasurementData& measurement) {
   PendingFix pending;
   pending.stamp = fix->stamp;
   pending.t_true = fix->stamp + dt_ns_;
+  pending.geodetic = point;
   pending.p_enu = p_enu;
   pending.sqrt_information = *S;
   pending_.push_back(pending);
@@ -364,8 +463,8 @@ std::optional<Eigen::Vector3d> GnssPlugin::antennaPosition(KeyframeId kf) const 
 }
 
 bool GnssPlugin::tryAlign() {
-  if (aligned_) return true;
-  if (context_.graph == nullptr) return false;
+  if (role_ != WorldRole::kWaiting) return true;
+  if (context_.graph == nullptr || !enu_.origin()) return false;
   constexpr std::size_t kFromHistory = static_cast<std::size_t>(-1);
   std::vector<AlignmentPair> pairs = history_;
   std::vector<std::size_t> sources(history_.size(), kFromHistory);  // pair -> pending_ index
@@ -390,12 +489,20 @@ bool GnssPlugin::tryAlign() {
                   " m over " + std::to_string(pairs.size()) + " fixes yet; waiting for more track");
     return false;
   }
-  if (!context_.graph->transformWorld(result->T_enu_old, *enu_.origin())) {
+  in_transform_ = true;
+  const bool accepted = context_.graph->transformWorld(result->T_enu_old, *enu_.origin());
+  in_transform_ = false;
+  if (!accepted) {
+    const WorldFrame world = context_.graph->worldFrame();
+    if (world.enu) {  // aligned or declared by another receiver since this one last looked
+      joinWorld(world.origin);
+      return true;
+    }
     warn("GNSS heading alignment: the graph refused the world transform (yaw " +
          fmt(result->yaw_rad * kRadToDeg) + " deg); retrying at the next window");
     return false;
   }
-  aligned_ = true;
+  role_ = WorldRole::kAligned;
   yaw_rad_ = result->yaw_rad;
   fit_rms_m_ = result->rms_m;
   info("GNSS heading aligned: yaw " + fmt(yaw_rad_ * kRadToDeg, 4) + " deg, translation [" +
@@ -432,7 +539,8 @@ void GnssPlugin::emit(WindowBatch& batch) {
                                               options_.lever_arm_sigma_m));
     prior_emitted_ = true;
   }
-  if (!aligned_ && !tryAlign()) return;
+  syncWorld();
+  if (role_ == WorldRole::kWaiting && !tryAlign()) return;
   const std::optional<std::string> lever_block =
       options_.estimate_lever_arm ? std::optional<std::string>(leverArmBlock()) : std::nullopt;
   for (auto it = pending_.begin(); it != pending_.end();) {
@@ -461,7 +569,7 @@ void GnssPlugin::onMarginalize(MarginalizationBatch& batch) {
       ++it;
       continue;
     }
-    if (!aligned_) {
+    if (role_ == WorldRole::kWaiting) {
       // Its pose leaves the window: keep what the alignment needs, the pair itself.
       if (const std::optional<Eigen::Vector3d> p_old = antennaPosition(leaving)) {
         history_.push_back(AlignmentPair{*p_old, it->p_enu});
@@ -482,8 +590,9 @@ std::vector<ReportValue> GnssPlugin::report() const {
     const GeodeticPoint& o = *enu_.origin();
     values.push_back({name_ + ".origin", {o.lat_deg, o.lon_deg, o.h_m}});
   }
-  values.push_back({name_ + ".heading_aligned", {aligned_ ? 1.0 : 0.0}});
-  if (aligned_ && options_.align_heading) {
+  values.push_back({name_ + ".heading_aligned", {headingAligned() ? 1.0 : 0.0}});
+  values.push_back({name_ + ".joined_world", {joinedWorld() ? 1.0 : 0.0}});
+  if (role_ == WorldRole::kAligned) {
     values.push_back({name_ + ".heading_yaw_deg", {yaw_rad_ * kRadToDeg}});
     values.push_back({name_ + ".heading_fit_rms_m", {fit_rms_m_}});
   }

@@ -89,6 +89,8 @@ class FakeGraph final : public GraphAccess {
     const std::function<Pose(Timestamp)> old = pose_at;
     pose_at = [old, T_new_old](Timestamp t) { return T_new_old * old(t); };
     world = WorldFrame{true, origin};
+    // As the kernel: every sensor is told, the world frame already the new one.
+    for (SensorPlugin* sensor : sensors) sensor->onWorldTransform(T_new_old);
     return true;
   }
 
@@ -101,7 +103,8 @@ class FakeGraph final : public GraphAccess {
   Timestamp imu_until = INT64_MAX;
   bool refuse_transform = false;
   std::vector<std::pair<Timestamp, Timestamp>> requests;
-  std::vector<Pose> transforms;
+  std::vector<Pose> transforms;  // every call, accepted or refused
+  std::vector<SensorPlugin*> sensors;  // told of an accepted transform (onWorldTransform)
 
  private:
   kernel::StateRegistryImpl& registry_;

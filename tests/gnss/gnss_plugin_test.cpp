@@ -1,5 +1,6 @@
 // The gnss plugin through fakes of the graph: parameters (with the conformance kit), exact fix
 // timing, pending until the IMU is initialised, the heading alignment through transformWorld,
+// a second receiver joining the aligned (or declared) world,
 // bad input, the lever-arm block and the report.
 #include "gnss_plugin.h"
 
@@ -9,6 +10,9 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "gnss_factor.h"
 #include "gnss_fakes.h"
@@ -54,11 +58,12 @@ Pose T_enu_old() {
 }
 
 GnssFix fixAt(double seconds, double dt_s = 0.0,
-              const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+              const Eigen::Vector3d& offset = Eigen::Vector3d::Zero(),
+              const Eigen::Vector3d& lever = kLever) {
   // The receiver stamps the antenna position at t_true = stamp + dt.
   const Timestamp stamp = at(seconds);
   const Pose T = truthEnu(stamp + fromSeconds(dt_s));
-  const Eigen::Vector3d p = T * kLever + offset;
+  const Eigen::Vector3d p = T * lever + offset;
   GeographicLib::LocalCartesian local(kLat, kLon, kH);
   GnssFix fix;
   fix.stamp = stamp;
@@ -440,6 +445,173 @@ TEST_F(GnssPluginTest, EstimatedLeverArm) {
     }
   }
   EXPECT_TRUE(saw);
+}
+
+// --- the world frame: aligned once, joined by every later receiver ---
+
+const Eigen::Vector3d kLever1(0.0, 0.43, -0.365);  // a second antenna, 0.5 m to the right
+
+// The report value `key` of a plugin, if it reports one.
+std::optional<std::vector<double>> reported(const GnssPlugin& plugin, const std::string& key) {
+  for (const ReportValue& value : plugin.report()) {
+    if (value.key == key) return value.values;
+  }
+  return std::nullopt;
+}
+
+// Whitened residual norm of a GNSS factor at the registry's current values.
+double residualNorm(const kernel::StateRegistryImpl& registry, const Factor& factor) {
+  std::vector<const double*> params;
+  for (const std::string& block : factor.blocks()) params.push_back(registry.find(block));
+  Eigen::Vector3d e;
+  if (!factor.evaluate(params.data(), e.data(), nullptr)) return std::nan("");
+  return e.norm();
+}
+
+// Two receivers on one graph (gnss0 before gnss1, as in the config's order), each with its own
+// logger; the graph tells both of a world change, as the kernel does.
+class TwoReceiversTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    graph_.pose_at = [](Timestamp t) { return T_enu_old().inverse() * truthEnu(t); };
+  }
+  void start(GnssPlugin& plugin, const std::string& name, CapturingLogger& log,
+             const std::string& yaml) {
+    const YAML::Node params =
+        validateParameters(YAML::Load(yaml), plugin.parameters(), "sensors." + name);
+    plugin.configure(params, PluginContext{name, "sensors." + name, "", &log});
+    plugin.initialize(SensorContext{name, &registry_, &graph_, nullptr, &log});
+    graph_.sensors.push_back(&plugin);
+  }
+  // Fix k (at k + 0.37 s) of both receivers, then one window's emits.
+  void step(int k) {
+    gnss0_.consume(fixAt(k + 0.37));
+    gnss1_.consume(fixAt(k + 0.37, 0.0, Eigen::Vector3d::Zero(), kLever1));
+    gnss0_.emit(batch0_);
+    gnss1_.emit(batch1_);
+  }
+
+  const std::string kOrigin = "origin: {lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0}";
+  const std::string kOtherOrigin = "origin: {lat_deg: 30.529, lon_deg: 114.357, h_m: 25.0}";
+  kernel::StateRegistryImpl registry_;
+  FakeGraph graph_{registry_};
+  CapturingLogger log0_, log1_;
+  GnssPlugin gnss0_, gnss1_;
+  FakeBatch batch0_, batch1_;
+};
+
+// Issue #8: the second receiver used to align the world again after the first had (a second
+// transform fitted on its own few fixes). It joins instead: one transform, at gnss0's origin.
+TEST_F(TwoReceiversTest, SecondReceiverJoinsTheWorldTheFirstAligned) {
+  start(gnss0_, "gnss0", log0_, "{" + kOrigin + "}");
+  start(gnss1_, "gnss1", log1_, "{lever_arm: [0.0, 0.43, -0.365], " + kOrigin + "}");
+  for (int k = 0; k <= 29; ++k) step(k);
+  ASSERT_EQ(graph_.transforms.size(), 1u) << "gnss1 asked for a world transform too";
+  expectTransformIsTheTruth(graph_);
+  EXPECT_TRUE(graph_.world.enu);
+  EXPECT_DOUBLE_EQ(graph_.world.origin.lat_deg, kLat);  // the aligning receiver's origin
+  EXPECT_TRUE(gnss0_.headingAligned());
+  EXPECT_FALSE(gnss0_.joinedWorld());
+  EXPECT_TRUE(gnss1_.headingAligned());
+  EXPECT_TRUE(gnss1_.joinedWorld());
+  EXPECT_EQ(log1_.warnings(), 0);
+  EXPECT_EQ(log0_.warningsWith("refused"), 0);
+  // gnss0 aligned at its fix of 14.37 s (the first 20 m of span): every one of its fixes is a
+  // factor. gnss1 joined in that window; its fixes on the keyframes then in the window are not
+  // used, the later 15 are, each consistent with its own lever arm in the aligned world.
+  EXPECT_EQ(batch0_.factors.size(), 30u);
+  ASSERT_EQ(batch1_.factors.size(), 15u);
+  for (const auto& factor : batch1_.factors) {
+    EXPECT_GT(graph_.keyframe(factor->keyframe())->stamp, at(14.37));
+    EXPECT_LT(residualNorm(registry_, *factor), 1e-4);
+  }
+  // The reports say who aligned: gnss0 (its yaw), gnss1 joined.
+  EXPECT_EQ(reported(gnss0_, "gnss0.joined_world"), std::vector<double>{0.0});
+  EXPECT_EQ(reported(gnss1_, "gnss1.joined_world"), std::vector<double>{1.0});
+  EXPECT_EQ(reported(gnss1_, "gnss1.heading_aligned"), std::vector<double>{1.0});
+  EXPECT_TRUE(reported(gnss0_, "gnss0.heading_yaw_deg").has_value());
+  EXPECT_FALSE(reported(gnss1_, "gnss1.heading_yaw_deg").has_value());
+  EXPECT_FALSE(reported(gnss1_, "gnss1.heading_fit_rms_m").has_value());
+}
+
+TEST_F(TwoReceiversTest, AnotherConfiguredOriginIsOverriddenWithAWarningNamingBoth) {
+  start(gnss0_, "gnss0", log0_, "{" + kOrigin + "}");
+  start(gnss1_, "gnss1", log1_, "{lever_arm: [0.0, 0.43, -0.365], " + kOtherOrigin + "}");
+  for (int k = 0; k <= 20; ++k) step(k);
+  ASSERT_EQ(graph_.transforms.size(), 1u);
+  EXPECT_EQ(log1_.warnings(), 1);
+  EXPECT_EQ(log1_.warningsWith("lat 30.529000000 deg"), 1);
+  EXPECT_EQ(log1_.warningsWith("lat 30.528000000 deg"), 1);
+  EXPECT_EQ(reported(gnss1_, "gnss1.origin"), (std::vector<double>{kLat, kLon, kH}));
+  ASSERT_FALSE(batch1_.factors.empty());
+  for (const auto& factor : batch1_.factors) EXPECT_LT(residualNorm(registry_, *factor), 1e-4);
+}
+
+// A fix converted at the joiner's own (first-fix) origin while it waited for its keyframe is
+// converted again at the world's origin when the receiver joins.
+TEST_F(TwoReceiversTest, AWaitingFixIsConvertedAgainAtTheWorldsOrigin) {
+  start(gnss0_, "gnss0", log0_, "{" + kOrigin + "}");
+  start(gnss1_, "gnss1", log1_, "{lever_arm: [0.0, 0.43, -0.365]}");  // origin: first_fix
+  for (int k = 0; k <= 13; ++k) step(k);
+  ASSERT_TRUE(graph_.transforms.empty());
+  graph_.imu_until = at(14.0);  // gnss1's fix of 14.37 s finds no keyframe yet
+  gnss1_.consume(fixAt(14.37, 0.0, Eigen::Vector3d::Zero(), kLever1));
+  EXPECT_EQ(gnss1_.readyUntil(), at(14.37));
+  graph_.imu_until = kTimestampMax;
+  gnss0_.consume(fixAt(14.37));  // the keyframe at 14.37 s; the track spans 20 m: aligned
+  gnss0_.emit(batch0_);
+  ASSERT_EQ(graph_.transforms.size(), 1u);
+  ASSERT_TRUE(gnss1_.joinedWorld());
+  EXPECT_EQ(reported(gnss1_, "gnss1.origin"), (std::vector<double>{kLat, kLon, kH}));
+  gnss1_.emit(batch1_);  // its keyframe now (made in emit: the factor comes a window later)
+  EXPECT_TRUE(batch1_.factors.empty());
+  gnss1_.emit(batch1_);
+  ASSERT_EQ(batch1_.factors.size(), 1u);
+  EXPECT_EQ(graph_.keyframe(batch1_.factors[0]->keyframe())->stamp, at(14.37));
+  EXPECT_LT(residualNorm(registry_, *batch1_.factors[0]), 1e-4);
+}
+
+TEST_F(TwoReceiversTest, AlignHeadingFalseDeclaresTheWorldAndALaterReceiverJoinsIt) {
+  graph_.pose_at = truthEnu;  // the estimator's start is ENU, as align_heading: false says
+  start(gnss0_, "gnss0", log0_, "{align_heading: false, " + kOrigin + "}");
+  ASSERT_TRUE(graph_.world.enu);  // declared in initialize(), at its configured origin
+  EXPECT_DOUBLE_EQ(graph_.world.origin.lat_deg, kLat);
+  EXPECT_FALSE(gnss0_.joinedWorld());
+  start(gnss1_, "gnss1", log1_, "{lever_arm: [0.0, 0.43, -0.365], " + kOrigin + "}");
+  EXPECT_TRUE(gnss1_.joinedWorld());  // align_heading: true, but the world is ENU already
+  for (int k = 0; k <= 4; ++k) step(k);
+  EXPECT_TRUE(graph_.transforms.empty());
+  EXPECT_EQ(batch0_.factors.size(), 5u);
+  ASSERT_EQ(batch1_.factors.size(), 5u);
+  for (const auto& factor : batch1_.factors) EXPECT_LT(residualNorm(registry_, *factor), 1e-4);
+  EXPECT_EQ(log0_.warnings() + log1_.warnings(), 0);
+}
+
+TEST_F(TwoReceiversTest, ASecondDeclarationAtAnotherOriginJoinsTheFirstWithAWarning) {
+  graph_.pose_at = truthEnu;
+  start(gnss0_, "gnss0", log0_, "{align_heading: false, " + kOrigin + "}");
+  start(gnss1_, "gnss1", log1_,
+        "{align_heading: false, lever_arm: [0.0, 0.43, -0.365], " + kOtherOrigin + "}");
+  EXPECT_DOUBLE_EQ(graph_.world.origin.lat_deg, kLat);  // the first declaration stands
+  EXPECT_TRUE(gnss1_.joinedWorld());
+  EXPECT_EQ(log1_.warningsWith("align_heading: false"), 1);
+  EXPECT_EQ(log1_.warningsWith("lat 30.529000000 deg"), 1);
+  EXPECT_EQ(log1_.warningsWith("lat 30.528000000 deg"), 1);
+  for (int k = 0; k <= 4; ++k) step(k);
+  ASSERT_EQ(batch1_.factors.size(), 5u);
+  for (const auto& factor : batch1_.factors) EXPECT_LT(residualNorm(registry_, *factor), 1e-4);
+}
+
+TEST_F(GnssPluginTest, AlignHeadingFalseWithFirstFixDeclaresAtTheFirstFix) {
+  start("{align_heading: false}");
+  EXPECT_FALSE(graph_.world.enu);
+  const GnssFix first = fixAt(0.37);
+  plugin_.consume(first);
+  ASSERT_TRUE(graph_.world.enu);
+  EXPECT_DOUBLE_EQ(graph_.world.origin.lat_deg, first.lat_deg);
+  EXPECT_DOUBLE_EQ(graph_.world.origin.h_m, first.h_m);
+  EXPECT_TRUE(plugin_.headingAligned());
+  EXPECT_FALSE(plugin_.joinedWorld());
 }
 
 }  // namespace
