@@ -2,15 +2,20 @@
 // on the simulated urban IG suite:
 //   - the world is aligned once: with two GNSS receivers, gnss0 aligns the heading and gnss1
 //     joins the ENU world (one transform in the run), also when gnss1's lever arm is told 0.6 m
-//     wrong (its fixes are then culled, the estimate keeps to gnss0's).
+//     wrong (its fixes are then culled, the estimate keeps to gnss0's);
+//   - plugin priors that touch no nav block do not hold the alignment back, and a plugin is told
+//     of the change: the test plugin `test_world_probe` (plugins/world_probe.cpp) keeps
+//     per-keyframe offsets linked by random-walk priors and a world-frame point.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +29,7 @@ using vilog::e2e::readLines;
 using vilog::e2e::runVilog;
 using vilog::e2e::splitCsv;
 
+const std::string kUrbanIg = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml";
 const std::string kTwoReceivers = std::string(VILOG_WORLD_FRAME_SOURCE_DIR) + "/two_receivers.yaml";
 
 fs::path scratch(const std::string& name) {
@@ -149,6 +155,89 @@ TEST(TwoGnssReceivers, ALeverArmToldWrongStillOneTransformAndItsFixesAreCulled) 
   EXPECT_GE(degradedFrames(run.out / "topology.csv", "gnss1"), joined * 8 / 10);
   EXPECT_LE(degradedFrames(run.out / "topology.csv", "gnss0"), joined / 10);
   fs::remove_all(run.out);
+}
+
+// --- a plugin's world-frame and per-keyframe state across the alignment ---
+
+// The heading alignment happens in the same window with and without `test_world_probe`, whose
+// random-walk priors on keyframes are in the window then (the kernel used to refuse a world
+// transform while any plugin prior on a keyframe was in the window: the alignment never came);
+// the probe is told of it and its point is re-expressed, p = T_enu_old · p_before.
+TEST(WorldProbe, AlignmentInTheSameWindowAndThePointIsReExpressed) {
+  const fs::path root = scratch("probe");
+  // A data set with a stream for the probe (a source serves sensors with data only: the probe
+  // rides on a GNSS stream it ignores), replayed with and without the probe.
+  std::ofstream(root / "sim.yaml") << "include: " << kUrbanIg
+                                   << "\nsensors:\n  probe0: {plugin: gnss, topic: /probe}\n";
+  std::ofstream(root / "no_source.yaml") << "include: " << kUrbanIg << "\nsource: null\n";
+  std::ofstream(root / "without.yaml")
+      << "include: no_source.yaml\nsource: {plugin: folder, path: data}\n";
+  std::ofstream(root / "with.yaml") << "include: without.yaml\nplugin_paths: ["
+                                    << VILOG_WORLD_FRAME_PLUGIN_DIR
+                                    << "]\nsensors:\n  probe0: {plugin: test_world_probe, "
+                                       "point: [10.0, -5.0, 2.0]}\n";
+  std::string log;
+  ASSERT_EQ(runVilog("sim " + (root / "sim.yaml").string() + " --set source.duration_s=120 --out " +
+                         (root / "data").string(),
+                     &log),
+            0)
+      << log;
+  std::string without_log, with_log;
+  ASSERT_EQ(runVilog("run " + (root / "without.yaml").string() + " --out " +
+                         (root / "without").string(),
+                     &without_log),
+            0)
+      << without_log;
+  ASSERT_EQ(
+      runVilog("run " + (root / "with.yaml").string() + " --out " + (root / "with").string(),
+               &with_log),
+      0)
+      << with_log;
+
+  const std::optional<int> aligned_without =
+      firstWindowWithOne(root / "without" / "calibration.csv", "gnss0.heading_aligned");
+  const std::optional<int> aligned_with =
+      firstWindowWithOne(root / "with" / "calibration.csv", "gnss0.heading_aligned");
+  ASSERT_TRUE(aligned_without.has_value()) << without_log;
+  ASSERT_TRUE(aligned_with.has_value()) << "no heading alignment with the probe's priors\n"
+                                        << with_log;
+  EXPECT_EQ(*aligned_with, *aligned_without);
+  EXPECT_EQ(countOf(with_log, "GNSS heading aligned"), 1);
+
+  const YAML::Node summary = YAML::LoadFile((root / "with" / "summary.json").string());
+  const YAML::Node calibration = summary["calibration"];
+  ASSERT_TRUE(calibration["probe0.world_transforms"].IsDefined()) << with_log;
+  EXPECT_EQ(calibration["probe0.world_transforms"][0].as<double>(), 1.0);
+  // Its random-walk priors on keyframes were in the window when the world changed.
+  EXPECT_GE(calibration["probe0.offset_priors_at_transform"][0].as<double>(), 5.0);
+  // The transform it was told is gnss0's alignment: the yaw gnss0 reports, the translation it
+  // logs (3 decimals).
+  const std::vector<double> T = numbers(calibration["probe0.world_T_new_old"]);
+  ASSERT_EQ(T.size(), 7u);
+  const Eigen::Quaterniond q(T[6], T[3], T[4], T[5]);
+  const Eigen::Vector3d t(T[0], T[1], T[2]);
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI,
+              calibration["gnss0.heading_yaw_deg"][0].as<double>(), 1e-9);
+  std::smatch m;
+  const std::regex translation(
+      R"(heading aligned: .* translation \[([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\])");
+  ASSERT_TRUE(std::regex_search(with_log, m, translation)) << with_log;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i], std::stod(m[i + 1].str()), 1e-3 + 1e-9);
+  // Before the change the point sat at its prior (its only factor), and after it the point is
+  // that value re-expressed, where the re-expressed prior holds it.
+  const std::vector<double> before = numbers(calibration["probe0.world_point_before"]);
+  const std::vector<double> after = numbers(calibration["probe0.world_point"]);
+  ASSERT_EQ(before.size(), 3u);
+  ASSERT_EQ(after.size(), 3u);
+  const Eigen::Vector3d p_before(before[0], before[1], before[2]);
+  const Eigen::Vector3d p_after(after[0], after[1], after[2]);
+  EXPECT_LT((p_before - Eigen::Vector3d(10.0, -5.0, 2.0)).norm(), 1e-6);
+  EXPECT_LT((p_after - (R * p_before + t)).norm(), 1e-6) << p_after.transpose();
+  // Decoupled from the navigation states, the probe leaves the estimate as it was.
+  const YAML::Node summary_without = YAML::LoadFile((root / "without" / "summary.json").string());
+  EXPECT_NEAR(summary["ate_m"].as<double>(), summary_without["ate_m"].as<double>(), 1e-3);
+  fs::remove_all(root);
 }
 
 }  // namespace
