@@ -37,3 +37,8 @@ add_test(NAME end_to_end.config_usage_lines
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_usage_lines.sh $<TARGET_FILE:vilog>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/config_usage_lines)
 set_tests_properties(end_to_end.config_usage_lines PROPERTIES LABELS end_to_end TIMEOUT 600)
+
+# Calibration observability with the real plugins (the GNSS lever arm's z held on the ground).
+vilog_add_test(test_observability SOURCES observability_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_observability vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
+                 vilog_plugin_chi2)

@@ -23,17 +23,22 @@ int findRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
-// X = A⁻ B for a symmetric positive semi-definite A through a pivoted LDLᵀ whose pivots below
-// `relative` × the largest count as zero: a generalised inverse. For the Schur complement of a
-// PSD matrix the result does not depend on which generalised inverse is used (range(B) ⊆ range(A)),
-// so the gauge of A drops out.
+// X = A⁻ B for a symmetric positive semi-definite A: a pivoted LDLᵀ of the diagonally scaled
+// D^-½ A D^-½ (so that a direction a weak factor observes — a GNSS fix's 1/σ² of ~1e3 beside the
+// IMU's ~1e9 — is not mistaken for a gauge), its pivots below `relative` × the largest taken as
+// zero: a generalised inverse. For the Schur complement of a PSD matrix the result does not
+// depend on which generalised inverse is used (range(B) ⊆ range(A)), so the gauge drops out.
 Eigen::MatrixXd solveGeneralized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                  double relative) {
   if (A.rows() == 0) return Eigen::MatrixXd::Zero(0, B.cols());
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  Eigen::VectorXd scale(A.rows());
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    scale[i] = A(i, i) > 0.0 ? 1.0 / std::sqrt(A(i, i)) : 1.0;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(scale.asDiagonal() * A * scale.asDiagonal());
   const Eigen::VectorXd d = ldlt.vectorD();
   const double largest = d.cwiseAbs().maxCoeff();
-  Eigen::MatrixXd X = ldlt.transpositionsP() * B;
+  Eigen::MatrixXd X = ldlt.transpositionsP() * (scale.asDiagonal() * B);
   ldlt.matrixL().solveInPlace(X);
   for (Eigen::Index i = 0; i < d.size(); ++i) {
     if (d[i] > relative * largest && d[i] > 0.0) {
@@ -43,7 +48,7 @@ Eigen::MatrixXd solveGeneralized(const Eigen::MatrixXd& A, const Eigen::MatrixXd
     }
   }
   ldlt.matrixU().solveInPlace(X);
-  return ldlt.transpositionsP().transpose() * X;
+  return scale.asDiagonal() * (ldlt.transpositionsP().transpose() * X);
 }
 
 // The Schur complement of the last `keep` dimensions: H_kk − H_ke H_ee⁻ H_ek.
