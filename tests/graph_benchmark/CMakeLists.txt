@@ -9,4 +9,8 @@ if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
   target_compile_definitions(graph_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
   add_dependencies(graph_benchmark vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                    vilog_plugin_chi2)
+  # The calibration observability of one synthetic window (features eliminated sparsely).
+  add_executable(observability_benchmark observability_benchmark.cpp)
+  target_link_libraries(observability_benchmark PRIVATE vilog_kernel benchmark::benchmark
+                        vilog_compile_options)
 endif()

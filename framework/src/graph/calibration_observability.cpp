@@ -4,16 +4,20 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include "graph/factor_cost_function.h"
 #include "graph/linear_system.h"
 #include "state/state_registry.h"
 
 namespace vilog::kernel {
 namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 bool isFeature(const std::string& name) { return name.compare(0, 5, "feat/") == 0; }
 
@@ -88,13 +92,82 @@ std::vector<SensorObservability> computeCalibrationObservability(
   const int theta_dim = dim - eta_dim;
   if (theta_dim == 0) return out;
 
-  // Factors without a feature go straight in; the others are grouped by coupled features.
+  // Per block: its place in H and its PlusJacobian at the current value, computed once.
+  struct BlockData {
+    int offset = -1;  // -1: a feature (eliminated) or a block held fixed (not in H)
+    int feature = -1;
+    int ambient = 0;
+    int tangent = 0;
+    RowMatrix plus;
+  };
+  std::map<std::string, BlockData> data;
+  auto blockData = [&](const std::string& name) -> const BlockData& {
+    auto it = data.find(name);
+    if (it != data.end()) return it->second;
+    BlockData d;
+    const BlockInfo* info = registry.info(name);
+    if (info == nullptr) throw std::invalid_argument("observability: unknown block '" + name + "'");
+    d.ambient = info->ambient_size;
+    d.tangent = info->tangent_size;
+    d.plus.resize(d.ambient, d.tangent);
+    registry.sdkManifold(name).plusJacobian(registry.find(name), d.plus.data());
+    if (const auto o = offset_of.find(name); o != offset_of.end()) d.offset = o->second;
+    return data.emplace(name, std::move(d)).first->second;
+  };
   std::map<std::string, int> feature_index;
-  for (std::size_t i = 0; i < features.size(); ++i) feature_index[features[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    feature_index[features[i]] = static_cast<int>(i);
+    // Touch it so that its entry says "feature".
+    blockData(features[i]);
+    data[features[i]].feature = static_cast<int>(i);
+  }
+
+  // One factor's whitened tangent Jacobians, block by block (blocks held fixed are skipped).
+  struct Jacobian {
+    const BlockData* block;
+    Eigen::MatrixXd J;  // rows × tangent
+  };
+  auto jacobiansOf = [&](const Factor& f, std::vector<Jacobian>& out) {
+    out.clear();
+    const int rows = f.residualDim();
+    const std::size_t n = f.blocks().size();
+    std::vector<RowMatrix> ambient(n);
+    std::vector<double*> ptrs(n, nullptr);
+    std::vector<const BlockData*> blocks(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      blocks[k] = &blockData(f.blocks()[k]);
+      ambient[k].resize(rows, blocks[k]->ambient);
+      ptrs[k] = ambient[k].data();
+    }
+    Eigen::VectorXd e(rows);
+    if (!evaluateFactor(f, registry, e.data(), ptrs.data())) return false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (blocks[k]->offset < 0 && blocks[k]->feature < 0) continue;
+      out.push_back({blocks[k], ambient[k] * blocks[k]->plus});
+    }
+    return true;
+  };
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
+  auto accumulate = [&](const std::vector<Jacobian>& jacobians) {
+    for (const Jacobian& a : jacobians) {
+      if (a.block->offset < 0) continue;
+      for (const Jacobian& b : jacobians) {
+        if (b.block->offset < 0) continue;
+        H.block(a.block->offset, b.block->offset, a.block->tangent, b.block->tangent).noalias() +=
+            a.J.transpose() * b.J;
+      }
+    }
+  };
+
+  // Factors without a feature go straight into H. A factor on one 1-D feature (an inverse
+  // depth) is the common case: its feature's information h_ff and coupling h are gathered and
+  // the feature eliminated by a rank-one update, H −= h hᵀ / h_ff, over the blocks it touches.
+  // Features coupled with each other, or of more dimensions, are grouped and eliminated through
+  // their own small system.
   std::vector<int> parent(features.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::vector<const Factor*> plain;
-  std::vector<std::pair<int, const Factor*>> on_features;  // (a feature it touches, factor)
+  std::vector<std::vector<const Factor*>> by_feature(features.size());
+  std::vector<Jacobian> jacobians;
   for (const Factor* f : problem.measurement_factors) {
     int first = -1;
     for (const std::string& b : f->blocks()) {
@@ -106,20 +179,58 @@ std::vector<SensorObservability> computeCalibrationObservability(
         parent[findRoot(parent, it->second)] = findRoot(parent, first);
       }
     }
-    if (first < 0) {
-      plain.push_back(f);
-    } else {
-      on_features.emplace_back(first, f);
+    if (first >= 0) {
+      by_feature[first].push_back(f);
+    } else if (jacobiansOf(*f, jacobians)) {
+      accumulate(jacobians);
     }
   }
-  LinearSystem system;
-  linearize(plain, registry, order, system);
-  Eigen::MatrixXd H = std::move(system.H);
-
-  // Sparse elimination: each feature group's own small system, its features Schur-eliminated,
-  // the rest scattered into H.
-  std::map<int, std::vector<const Factor*>> groups;
-  for (const auto& [feature, f] : on_features) groups[findRoot(parent, feature)].push_back(f);
+  std::map<int, std::vector<const Factor*>> groups;  // coupled or multi-dimensional features
+  std::vector<std::pair<const BlockData*, Eigen::RowVectorXd>> coupling;
+  std::vector<int> members(features.size(), 0);  // per root: its features with factors
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (!by_feature[i].empty()) ++members[findRoot(parent, static_cast<int>(i))];
+  }
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (by_feature[i].empty()) continue;
+    const int root = findRoot(parent, static_cast<int>(i));
+    const bool alone = data[features[i]].tangent == 1 && members[root] == 1;
+    if (!alone) {
+      auto& group = groups[root];
+      group.insert(group.end(), by_feature[i].begin(), by_feature[i].end());
+      continue;
+    }
+    double h_ff = 0.0;
+    coupling.clear();
+    for (const Factor* f : by_feature[i]) {
+      if (!jacobiansOf(*f, jacobians)) continue;
+      accumulate(jacobians);
+      const Jacobian* jf = nullptr;
+      for (const Jacobian& j : jacobians) {
+        if (j.block->feature == static_cast<int>(i)) jf = &j;
+      }
+      if (jf == nullptr) continue;
+      h_ff += jf->J.squaredNorm();
+      for (const Jacobian& j : jacobians) {
+        if (j.block->offset < 0) continue;
+        Eigen::RowVectorXd h = jf->J.transpose() * j.J;
+        auto at = std::find_if(coupling.begin(), coupling.end(),
+                               [&](const auto& c) { return c.first == j.block; });
+        if (at == coupling.end()) {
+          coupling.emplace_back(j.block, std::move(h));
+        } else {
+          at->second += h;
+        }
+      }
+    }
+    if (!(h_ff > 0.0)) continue;  // unobserved: no information to eliminate
+    for (const auto& [a, ha] : coupling) {
+      for (const auto& [b, hb] : coupling) {
+        H.block(a->offset, b->offset, a->tangent, b->tangent).noalias() -=
+            ha.transpose() * hb / h_ff;
+      }
+    }
+  }
   for (const auto& [root, factors] : groups) {
     std::vector<std::string> local;  // the group's features first, then the blocks of H
     std::vector<std::string> connected;
@@ -136,9 +247,7 @@ std::vector<SensorObservability> computeCalibrationObservability(
     local.insert(local.end(), connected.begin(), connected.end());
     LinearSystem group;
     linearize(factors, registry, local, group);
-    const int keep = group.dim() - feature_dim;
-    const Eigen::MatrixXd reduced = schurKeepLast(group.H, keep);
-    // Scatter into H.
+    const Eigen::MatrixXd reduced = schurKeepLast(group.H, group.dim() - feature_dim);
     int at = 0;
     for (const std::string& a : connected) {
       const int sa = registry.info(a)->tangent_size;
