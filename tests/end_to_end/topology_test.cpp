@@ -93,3 +93,59 @@ TEST(ActiveTopology, GnssUnderFastKeyframesIsActiveUntilItsGapRunsOut) {
 }
 
 }  // namespace
+
+namespace {
+
+// `policy: {plugin: chain, stages: [...]}` through `vilog run`: schedule then chi2, the
+// loss-and-recovery experiment's chain. GNSS is scheduled off over [100, 130) s of the run: the
+// topology reads I there (past the 1.5 s gap), IG before and after; a bad stage is a located
+// configuration error.
+TEST(ChainPolicyRun, ScheduleThenChi2TakesGnssOutAndBack) {
+  const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_chain";
+  fs::remove_all(root);
+  const std::string config = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml";
+  const std::string chain =
+      " --set 'policy={plugin: chain, stages: [{plugin: schedule, time_reference: start, "
+      "intervals: [{modality: G, from_s: 100, to_s: 130}]}, {plugin: chi2, confidence: 0.99}]}'";
+  std::string log;
+  ASSERT_EQ(runVilog("run " + config + " --set source.duration_s=180" + chain + " --out " +
+                         (root / "run").string(),
+                     &log),
+            0)
+      << log;
+  const std::vector<std::string> rows = readLines(root / "run" / "topology.csv");
+  ASSERT_GT(rows.size(), 150u);
+  const std::int64_t start = secondsTextToNs(splitCsv(rows[1]).at(1));
+  int ig_before = 0, i_inside = 0, ig_inside = 0, ig_after = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> row = splitCsv(rows[r]);
+    const double t = nsToSeconds(secondsTextToNs(row.at(1)) - start);
+    const std::string& topology = row.at(2);
+    if (t > 60.0 && t < 99.0 && topology == "IG") ++ig_before;
+    if (t > 102.0 && t < 129.0) (topology == "I" ? i_inside : ig_inside)++;
+    if (t > 135.0 && topology == "IG") ++ig_after;
+  }
+  EXPECT_GT(ig_before, 30);
+  EXPECT_GT(i_inside, 20);
+  EXPECT_EQ(ig_inside, 0);
+  EXPECT_GT(ig_after, 30);
+  // The effective config keeps the chain and its stages' validated parameters.
+  const std::string effective = [&] {
+    std::string text;
+    for (const std::string& line : readLines(root / "run" / "config.yaml")) text += line + "\n";
+    return text;
+  }();
+  EXPECT_NE(effective.find("chain"), std::string::npos);
+  EXPECT_NE(effective.find("frame_reject_ratio"), std::string::npos) << "chi2's defaults filled";
+
+  // A stage with an unknown plugin: exit 2 naming the stage's key.
+  std::string bad_log;
+  EXPECT_EQ(runVilog("run " + config +
+                         " --set 'policy={plugin: chain, stages: [{plugin: chi2}, {plugin: no_such_policy}]}'"
+                         " --out " + (root / "bad").string(),
+                     &bad_log),
+            2);
+  EXPECT_NE(bad_log.find("policy.stages[1].plugin"), std::string::npos) << bad_log;
+}
+
+}  // namespace
