@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
 # C is enabled because Debian 12's PCL/VTK config needs MPI::MPI_C (see DESIGN.md build notes).
-project(vilog VERSION 0.1.0 LANGUAGES C CXX)
+project(vilog VERSION 0.2.0 LANGUAGES C CXX)
 
 option(VILOG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VILOG_BUILD_EXAMPLES "Build the examples" ON)

@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(vilog 0.1 REQUIRED)
+find_package(vilog 0.2 REQUIRED)
 
 # The plugin's class (everything but its registration) as an object library, compiled once with
 # the settings a plugin needs; a test program of yours links my_policy_objects too and calls the
