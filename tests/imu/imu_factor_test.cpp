@@ -20,6 +20,7 @@ using conformance::FactorCheckOptions;
 using conformance::Outcome;
 using conformance::Report;
 using testing::AnalyticTrajectory;
+using testing::putState;
 using testing::integrateAll;
 using testing::readings;
 
@@ -37,24 +38,6 @@ ImuNoise eurocNoise() {
   return n;
 }
 
-void putState(kernel::StateRegistryImpl& registry, KeyframeId k, const NavState& s) {
-  double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
-                    s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
-  double sb[9];
-  for (int k = 0; k < 3; ++k) {
-    sb[k] = s.v_w[k];
-    sb[3 + k] = s.bias_accel[k];
-    sb[6 + k] = s.bias_gyro[k];
-  }
-  const std::string pn = state_names::navPose(k), sn = state_names::navSpeedBias(k);
-  if (registry.contains(pn)) {
-    std::copy(pose, pose + 7, registry.find(pn));
-    std::copy(sb, sb + 9, registry.find(sn));
-  } else {
-    registry.create(pn, ManifoldKind::kPose, 0, pose, "kernel", k);
-    registry.create(sn, ManifoldKind::kEuclidean, 9, sb, "kernel", k);
-  }
-}
 
 // Every kit check but the Jacobians passed. At an exactly consistent point Ceres 2.1's
 // GradientChecker (Ridders' extrapolation from a 1e-2 relative initial step, not settable

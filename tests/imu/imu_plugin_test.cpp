@@ -104,16 +104,7 @@ class PluginFixture : public ::testing::Test {
   }
   // Creates the nav blocks of keyframe k at `state` (as the kernel does) and tells the plugin.
   void keyframe(KeyframeId k, Timestamp t, const NavState& s) {
-    double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
-                      s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
-    double sb[9];
-    for (int k = 0; k < 3; ++k) {
-      sb[k] = s.v_w[k];
-      sb[3 + k] = s.bias_accel[k];
-      sb[6 + k] = s.bias_gyro[k];
-    }
-    registry_.create(state_names::navPose(k), ManifoldKind::kPose, 0, pose, "kernel", k);
-    registry_.create(state_names::navSpeedBias(k), ManifoldKind::kEuclidean, 9, sb, "kernel", k);
+    testing::putState(registry_, k, s);
     plugin_->onKeyframe({k, t});
   }
   std::string initialStateYaml(const NavState& s) const {

@@ -229,24 +229,8 @@ class ImuPropagatorSweep : public ImuPropagatorCache {
     }
   }
 
-  void put(KeyframeId id, const NavState& s) {
-    double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
-                      s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
-    double sb[9];
-    for (int k = 0; k < 3; ++k) {
-      sb[k] = s.v_w[k];
-      sb[3 + k] = s.bias_accel[k];
-      sb[6 + k] = s.bias_gyro[k];
-    }
-    const std::string pn = state_names::navPose(id), sn = state_names::navSpeedBias(id);
-    if (registry_.contains(pn)) {
-      std::copy(pose, pose + 7, registry_.find(pn));
-      std::copy(sb, sb + 9, registry_.find(sn));
-    } else {
-      registry_.create(pn, ManifoldKind::kPose, 0, pose, "kernel", id);
-      registry_.create(sn, ManifoldKind::kEuclidean, 9, sb, "kernel", id);
-    }
-  }
+  void put(KeyframeId id, const NavState& s) { testing::putState(registry_, id, s); }
+
 
   // The answer before any cache: a fresh integration from the anchor navStateAt uses.
   NavSample expected(Timestamp t) const {
