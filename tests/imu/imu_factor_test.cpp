@@ -8,6 +8,7 @@
 
 #include "imu_factor.h"
 #include "imu_test_util.h"
+#include "nav_state_blocks.h"
 #include "state/state_registry.h"
 #include "vilog/conformance/factor_checks.h"
 #include "vilog/state_names.h"

@@ -12,6 +12,7 @@
 #include "zero_rotation_factor.h"
 #include "zero_velocity_factor.h"
 #include "imu_test_util.h"
+#include "nav_state_blocks.h"
 #include "state/state_registry.h"
 #include "vilog/conformance/parameter_checks.h"
 #include "vilog/errors.h"

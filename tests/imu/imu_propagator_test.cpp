@@ -13,6 +13,7 @@
 #include "imu_buffer.h"
 #include "imu_propagator.h"
 #include "imu_test_util.h"
+#include "nav_state_blocks.h"
 #include "state/state_registry.h"
 #include "vilog/constants.h"
 #include "vilog/state_names.h"
@@ -120,24 +121,8 @@ TEST_F(ImuPropagatorCache, FollowsTheAnchorKeyframeAndItsBiases) {
   const Timestamp kf_stamp = kStart + 500'000'017;
   NavState kf = trajectory_.nav(toSeconds(kf_stamp), Eigen::Vector3d(-0.03, 0.01, 0.0),
                                 Eigen::Vector3d(0.0, -0.001, 0.002));
-  auto put = [&](const NavState& s) {
-    double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
-                      s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
-    double sb[9];
-    for (int k = 0; k < 3; ++k) {
-      sb[k] = s.v_w[k];
-      sb[3 + k] = s.bias_accel[k];
-      sb[6 + k] = s.bias_gyro[k];
-    }
-    const std::string pn = state_names::navPose(1), sn = state_names::navSpeedBias(1);
-    if (registry.contains(pn)) {
-      std::copy(pose, pose + 7, registry.find(pn));
-      std::copy(sb, sb + 9, registry.find(sn));
-    } else {
-      registry.create(pn, ManifoldKind::kPose, 0, pose, "kernel", 1);
-      registry.create(sn, ManifoldKind::kEuclidean, 9, sb, "kernel", 1);
-    }
-  };
+  auto put = [&](const NavState& s) { testing::putState(registry, 1, s); };
+
   put(kf);
   propagator_.addKeyframe(KeyframeInfo{1, kf_stamp});
   const NavState kf_read = *propagator_.keyframeState(1);  // as the propagator reads it

@@ -12,9 +12,7 @@
 
 #include "imu_noise.h"
 #include "preintegration.h"
-#include "state/state_registry.h"
 #include "vilog/constants.h"
-#include "vilog/state_names.h"
 #include "vilog/measurements/imu_sample.h"
 #include "vilog/so3.h"
 #include "vilog/time.h"
@@ -102,27 +100,6 @@ inline Preintegration integrateAll(const std::vector<ImuSample>& samples, const 
 /// Rotation angle between two orientations, rad.
 inline double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return so3::log(a.conjugate() * b).norm();
-}
-
-/// Writes a keyframe's nav blocks (`nav/<k>/pose`, `nav/<k>/speed_bias`) at `s`, creating them
-/// as the kernel does (owner "kernel", anchored at k) when they do not exist yet.
-inline void putState(kernel::StateRegistryImpl& registry, KeyframeId k, const NavState& s) {
-  double pose[7] = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), s.q_w_b.x(),
-                    s.q_w_b.y(), s.q_w_b.z(), s.q_w_b.w()};
-  double sb[9];
-  for (int k = 0; k < 3; ++k) {
-    sb[k] = s.v_w[k];
-    sb[3 + k] = s.bias_accel[k];
-    sb[6 + k] = s.bias_gyro[k];
-  }
-  const std::string pn = state_names::navPose(k), sn = state_names::navSpeedBias(k);
-  if (registry.contains(pn)) {
-    std::copy(pose, pose + 7, registry.find(pn));
-    std::copy(sb, sb + 9, registry.find(sn));
-  } else {
-    registry.create(pn, ManifoldKind::kPose, 0, pose, "kernel", k);
-    registry.create(sn, ManifoldKind::kEuclidean, 9, sb, "kernel", k);
-  }
 }
 
 }  // namespace vilog::imu::testing

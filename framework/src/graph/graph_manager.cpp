@@ -106,17 +106,22 @@ void GraphManager::markFailed(const std::string& sensor, const std::string& reas
   warn("markFailed: unknown sensor '" + sensor + "'");
 }
 
-// --- keyframes ---
-
-void GraphManager::notifyKeyframe(const KeyframeInfo& info) {
+template <class Call>
+void GraphManager::callEachSensor(const char* what, Call&& call) {
   for (const Sensor& s : sensors_) {
     if (failed_.count(s.name)) continue;
     try {
-      callPlugin(sensorPath(s.name), "onKeyframe()", [&] { s.plugin->onKeyframe(info); });
+      callPlugin(sensorPath(s.name), what, [&] { call(*s.plugin); });
     } catch (const std::exception& e) {
       fail(s.name, s.modality, e.what());
     }
   }
+}
+
+// --- keyframes ---
+
+void GraphManager::notifyKeyframe(const KeyframeInfo& info) {
+  callEachSensor("onKeyframe()", [&](SensorPlugin& plugin) { plugin.onKeyframe(info); });
 }
 
 KeyframeId GraphManager::createKeyframe(Timestamp t) {
@@ -815,16 +820,9 @@ WindowResult GraphManager::solveWindow() {
 
   while (static_cast<int>(keyframes_.size()) > options_.window) marginalizeOldest(result);
 
-  for (const Sensor& s : sensors_) {
-    if (failed_.count(s.name)) continue;
-    try {
-      std::vector<ReportValue> values =
-          callPlugin(sensorPath(s.name), "report()", [&] { return s.plugin->report(); });
-      for (ReportValue& v : values) record.calibration.push_back(std::move(v));
-    } catch (const std::exception& e) {
-      fail(s.name, s.modality, e.what());
-    }
-  }
+  callEachSensor("report()", [&](SensorPlugin& plugin) {
+    for (ReportValue& v : plugin.report()) record.calibration.push_back(std::move(v));
+  });
   record.failed = failed_modalities_;
   record.backend_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -894,14 +892,7 @@ bool GraphManager::transformWorld(const Pose& T_new_old, const GeodeticPoint& en
   world_transforms_.push_back(T);
   world_.enu = true;
   world_.origin = enu_origin;
-  for (const Sensor& s : sensors_) {
-    if (failed_.count(s.name)) continue;
-    try {
-      callPlugin(sensorPath(s.name), "onWorldTransform()", [&] { s.plugin->onWorldTransform(T); });
-    } catch (const std::exception& e) {
-      fail(s.name, s.modality, e.what());
-    }
-  }
+  callEachSensor("onWorldTransform()", [&](SensorPlugin& plugin) { plugin.onWorldTransform(T); });
   return true;
 }
 

@@ -164,6 +164,10 @@ class GraphManager final : public vilog::GraphAccess {
     MeasurementPeriod period;
   };
 
+  // Calls `call(plugin)` on every sensor not failed in this window, through callPlugin; a sensor
+  // whose call throws is marked failed (the others go on).
+  template <class Call>
+  void callEachSensor(const char* what, Call&& call);
   KeyframeId createKeyframe(Timestamp t);
   void notifyKeyframe(const KeyframeInfo& info);
   void removeActiveFactor(FactorId id, FactorExit why);
