@@ -31,13 +31,17 @@ bool GnssGenerator::next(MeasurementData& out) {
     if (setup_.noise) {
       p += Eigen::Vector3d(setup_.sigma_en_m * n.x(), setup_.sigma_en_m * n.y(), setup_.sigma_u_m * n.z());
     }
-    if (setup_.outages.contains(t_true) || setup_.loss.contains(t_true)) continue;
+    if (setup_.outages.contains(t_true) || setup_.loss.contains(t_true)) {
+      faults_.add(stamp, setup_.loss.contains(t_true) ? "loss" : "outage");
+      continue;
+    }
     if (outlier && setup_.outlier_rate > 0.0) {
       const Eigen::Vector3d offset = magnitude * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
                                                                  std::cos(elevation) * std::sin(azimuth),
                                                                  std::sin(elevation));
       p += offset;
       outliers_.push_back(GnssOutlier{stamp, offset});
+      faults_.add(stamp, "multipath", {}, offset.norm());
     }
     GnssFix fix;
     fix.stamp = stamp;

@@ -23,6 +23,8 @@ struct GnssOutlier {
 /// covariance diag(σE², σN², σU²); Gaussian noise; a multipath outlier (a jump of uniform
 /// magnitude in [outlier_min_m, outlier_max_m], random azimuth, elevation in [−20°, 35°]) in a
 /// fraction outlier_rate of the fixes. No fix during outages or losses (draws still made).
+/// faults() lists each multipath outlier (value: its magnitude, m), each fix an outage or a
+/// loss removed (a loss wins when both hold).
 class GnssGenerator : public StreamGenerator {
  public:
   GnssGenerator(const GnssSetup& setup, const GeodeticOrigin& origin, const Trajectory& trajectory,

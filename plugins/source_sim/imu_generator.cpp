@@ -37,7 +37,10 @@ bool ImuGenerator::next(MeasurementData& out) {
       bg_ += setup_.gyro_bias_rw * std::sqrt(dt) * wg;
       ba_ += setup_.accel_bias_rw * std::sqrt(dt) * wa;
     }
-    if (setup_.loss.contains(t)) continue;
+    if (setup_.loss.contains(t)) {
+      faults_.add(stamp, "loss");
+      continue;
+    }
     out = s;
     return true;
   }

@@ -20,6 +20,18 @@ std::uint64_t streamSeed(std::uint64_t seed, const std::string& name) {
   return splitMix64(seed ^ splitMix64(h));
 }
 
+double hashUniform(std::uint64_t stream_seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  const std::uint64_t x = splitMix64(stream_seed ^ splitMix64(a ^ splitMix64(b ^ splitMix64(c))));
+  return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0);
+}
+
+double hashNormal(std::uint64_t stream_seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  // Two decorrelated uniforms: the second with the counters' last slot marked.
+  const double u1 = 1.0 - hashUniform(stream_seed, a, b, c);  // (0, 1]
+  const double u2 = hashUniform(stream_seed, a, b, c ^ 0x8000000000000000ULL);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
 RandomStream::RandomStream(std::uint64_t seed, const std::string& name)
     : engine_(streamSeed(seed, name)) {}
 

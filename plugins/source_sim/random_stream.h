@@ -15,6 +15,15 @@ std::uint64_t splitMix64(std::uint64_t x);
 /// adding or removing a sensor changes no other stream.
 std::uint64_t streamSeed(std::uint64_t seed, const std::string& name);
 
+/// Counter-based draws: a uniform in [0, 1) (53 bits) that is a pure function of the stream seed
+/// (streamSeed(seed, name)) and up to three counters, e.g. (frame, track id). A fault kind that
+/// decides "is this observation faulty?" this way makes the same decision whatever else is
+/// drawn, switched on or off, or how many observations a frame has: turning one kind off leaves
+/// every other kind's entries alone.
+double hashUniform(std::uint64_t stream_seed, std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0);
+/// A standard normal variate from two counter-based uniforms (Box–Muller, cosine branch).
+double hashNormal(std::uint64_t stream_seed, std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0);
+
 /// A deterministic random stream: std::mt19937_64 (whose output sequence the C++ standard fixes)
 /// with its own uniform and Box–Muller normal transforms, so that the numbers do not depend on
 /// the standard library's implementation-defined distributions: the same seed gives the same

@@ -1,6 +1,7 @@
 // The parameter schema of the `sim` source (its defaults come from the setup structs).
 #include <sstream>
 
+#include "fault_setup.h"
 #include "sim_source.h"
 
 namespace vilog::sim {
@@ -96,6 +97,8 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::real("outlier_min_m", "").withDefault(num(gnss.outlier_min_m)).range(0, 1e4).unit("m"),
            ParamSpec::real("outlier_max_m", "").withDefault(num(gnss.outlier_max_m)).range(0, 1e4).unit("m"),
            intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)")}),
+      // Issue #10 (faults, corridor): camera and LiDAR faults (fault_setup.cpp), the corridor.
+      faultParameters(),
   };
 }
 

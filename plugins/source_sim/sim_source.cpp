@@ -6,6 +6,7 @@
 #include <iomanip>
 
 #include "camera_generator.h"
+#include "fault_setup.h"
 #include "file_scenario.h"
 #include "imu_generator.h"
 #include "lidar_generator.h"
@@ -97,6 +98,10 @@ void SimSource::open(const SourceContext& context) {
   buildScenario(context.config_dir.empty() ? config_dir_ : context.config_dir);
   const double duration = scenario_->duration_s;
   const YAML::Node truth = child(params_, "truth");
+  const YAML::Node faults = child(params_, "faults");
+  const CameraFaults camera_faults = readCameraFaults(child(faults, "camera"), "source.faults.camera");
+  const LidarFaults lidar_faults = readLidarFaults(child(faults, "lidar"), "source.faults.lidar");
+  (void)lidar_faults;
   streams_.clear();
   for (const auto& s : context.sensors) {
     const YAML::Node t = child(truth, s.name);
@@ -118,7 +123,9 @@ void SimSource::open(const SourceContext& context) {
       x.loss = readIntervals(m, "loss", "source.imu");
       x.noise = noise_;
       imus_.push_back(x);
-      stream.generator = std::make_unique<ImuGenerator>(x, scenario_->trajectory, duration, start_ns_, seed_);
+      stream.make = [this, x, duration] {
+        return std::make_unique<ImuGenerator>(x, scenario_->trajectory, duration, start_ns_, seed_);
+      };
     } else if (s.plugin == "camera") {
       const YAML::Node m = child(params_, "camera");
       CameraSetup x;
@@ -155,8 +162,10 @@ void SimSource::open(const SourceContext& context) {
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       cameras_.push_back(x);
-      stream.generator = std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_,
-                                                           duration, start_ns_, seed_);
+      stream.make = [this, x, duration, camera_faults] {
+        return std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_, duration,
+                                                 start_ns_, seed_, camera_faults);
+      };
     } else if (s.plugin == "lidar") {
       const YAML::Node m = child(params_, "lidar");
       LidarSetup x;
@@ -174,7 +183,9 @@ void SimSource::open(const SourceContext& context) {
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       lidars_.push_back(x);
-      stream.generator = std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_);
+      stream.make = [this, x, duration] {
+        return std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_);
+      };
     } else {
       const YAML::Node m = child(params_, "gnss");
       GnssSetup x;
@@ -197,9 +208,11 @@ void SimSource::open(const SourceContext& context) {
       x.noise = noise_;
       if (!noise_) x.outlier_rate = 0.0;
       gnss_.push_back(x);
-      stream.generator =
-          std::make_unique<GnssGenerator>(x, origin_, scenario_->trajectory, duration, start_ns_, seed_);
+      stream.make = [this, x, duration] {
+        return std::make_unique<GnssGenerator>(x, origin_, scenario_->trajectory, duration, start_ns_, seed_);
+      };
     }
+    stream.generator = stream.make();
     streams_.push_back(std::move(stream));
   }
 }
@@ -211,7 +224,11 @@ bool SimSource::next(Measurement& out) {
     Stream& s = streams_[i];
     if (!s.has_pending && s.generator) {
       s.has_pending = s.generator->next(s.pending);
-      if (!s.has_pending) s.generator.reset();
+      if (!s.has_pending) {
+        s.faults = s.generator->faults();
+        s.finished = true;
+        s.generator.reset();
+      }
     }
     if (s.has_pending) {
       const Timestamp t = stampOf(s.pending);
@@ -307,6 +324,20 @@ void SimSource::writeExtras(const std::string& directory) const {
   }
   y << YAML::EndMap << YAML::EndMap;
   std::ofstream(std::filesystem::path(directory) / "truth.yaml") << y.c_str() << "\n";
+
+  // Every stream's fault list: the finished stream's own, or regenerated from the stream's
+  // seeds (the same as streamed) when it was not read to its end.
+  for (const Stream& s : streams_) {
+    FaultLog regenerated;
+    if (!s.finished) {
+      std::unique_ptr<StreamGenerator> g = s.make();
+      MeasurementData m;
+      while (g->next(m)) {
+      }
+      regenerated = g->faults();
+    }
+    writeFaultFiles(directory, s.sensor, s.finished ? s.faults : regenerated, scenario_->world);
+  }
 
   // The multipath outliers, regenerated from each GNSS stream's own seed (same as streamed).
   std::ofstream csv(std::filesystem::path(directory) / "gnss_outliers.csv");

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,7 +20,9 @@ namespace vilog::sim {
 /// Every stream draws from its own random stream (seed, sensor name); the trajectory and the
 /// world from their own ("trajectory", "world"), so adding or removing a sensor changes no other
 /// data. Stamps are on each sensor's clock: t_stamp = t_true − dt. Ground truth: the IMU pose
-/// T_w_b in the ENU frame of source.origin at 100 Hz on the IMU clock.
+/// T_w_b in the ENU frame of source.origin at 100 Hz on the IMU clock. Beside the data,
+/// writeExtras() lists every stream's faults (`<sensor>_faults.csv`, a camera's
+/// `<sensor>_tracks.csv`: docs/dataset_format.md), which the estimator never reads.
 class SimSource : public SourcePlugin {
  public:
   SimSource();
@@ -44,7 +47,10 @@ class SimSource : public SourcePlugin {
  private:
   struct Stream {
     std::string sensor;
+    std::function<std::unique_ptr<StreamGenerator>()> make;  // a fresh generator of this stream
     std::unique_ptr<StreamGenerator> generator;
+    bool finished = false;
+    FaultLog faults;  // the finished generator's list
     bool has_pending = false;
     MeasurementData pending;
   };

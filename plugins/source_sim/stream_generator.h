@@ -1,6 +1,7 @@
 #pragma once
 #include <cmath>
 
+#include "fault_log.h"
 #include "vilog/measurements/measurement.h"
 
 namespace vilog::sim {
@@ -11,6 +12,12 @@ class StreamGenerator {
   virtual ~StreamGenerator() = default;
   /// The next measurement of the stream; false at its end.
   virtual bool next(MeasurementData& out) = 0;
+
+  /// What the stream has listed so far beside the data (its faults, a camera's tracks).
+  const FaultLog& faults() const { return faults_; }
+
+ protected:
+  FaultLog faults_;
 };
 
 /// Sensor-clock stamp of tick k of a periodic clock: start + round(k · 1e9 / rate + phase).

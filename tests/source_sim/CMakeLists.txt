@@ -10,7 +10,7 @@ target_link_libraries(sim_stream_dump PRIVATE vilog_plugin_sim_objects vilog_sim
                       vilog_compile_options)
 
 vilog_add_test(test_source_sim
-  SOURCES source_sim_test.cpp
+  SOURCES source_sim_test.cpp sim_faults_test.cpp
   LIBRARIES vilog_plugin_sim_objects vilog_sim_stream_bytes)
 target_compile_definitions(test_source_sim PRIVATE SIM_STREAM_DUMP="$<TARGET_FILE:sim_stream_dump>")
 add_dependencies(test_source_sim sim_stream_dump)

@@ -1,0 +1,394 @@
+// The simulator's faults (issue #10): every kind at its configured rate, counted against the
+// list written beside the data, and nowhere else; each kind's own random stream, so that
+// turning one off leaves the other kinds' entries and every other byte alone.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "camera_model.h"
+#include "sim_source.h"
+#include "vilog/errors.h"
+
+namespace vilog::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr Timestamp kStart = 1700000000LL * 1000000000LL;
+
+struct Row {
+  Timestamp stamp = 0;
+  std::string kind;
+  std::vector<std::uint64_t> ids;
+  std::string value;
+  double number() const { return std::stod(value); }
+};
+
+// A run of the sim source: its measurements and what writeExtras() wrote beside them.
+struct SimRun {
+  std::unique_ptr<SimSource> source;
+  std::vector<Measurement> data;
+  std::map<std::string, std::vector<Row>> faults;          // sensor → rows
+  std::map<std::uint64_t, std::uint32_t> track_landmark;   // camera tracks
+  fs::path dir;
+};
+
+std::vector<Row> readFaults(const fs::path& file) {
+  std::ifstream in(file);
+  EXPECT_TRUE(in.good()) << file;
+  std::vector<Row> rows;
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      EXPECT_EQ(line, "stamp_ns,kind,ids,value");
+      header = true;
+      continue;
+    }
+    std::stringstream ss(line);
+    std::string stamp, kind, ids, value;
+    std::getline(ss, stamp, ',');
+    std::getline(ss, kind, ',');
+    std::getline(ss, ids, ',');
+    std::getline(ss, value);
+    Row r;
+    r.stamp = std::stoll(stamp);
+    r.kind = kind;
+    std::stringstream is(ids);
+    std::uint64_t id;
+    while (is >> id) r.ids.push_back(id);
+    r.value = value;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+SimRun simulate(const std::string& params, const std::vector<std::pair<std::string, std::string>>& sensors,
+        const std::string& tag) {
+  SimRun r;
+  r.source = std::make_unique<SimSource>();
+  r.source->configure(YAML::Load(params), PluginContext{"source", "source", "", nullptr});
+  SourceContext context;
+  for (const auto& [name, plugin] : sensors) context.sensors.push_back(SensorRequest{name, plugin, "", YAML::Node()});
+  r.source->open(context);
+  Measurement m;
+  while (r.source->next(m)) r.data.push_back(m);
+  r.dir = fs::temp_directory_path() / ("vilog_sim_faults_" + tag);
+  fs::remove_all(r.dir);
+  r.source->writeExtras(r.dir.string());
+  for (const auto& [name, plugin] : sensors) {
+    r.faults[name] = readFaults(r.dir / (name + "_faults.csv"));
+    if (plugin != "camera") continue;
+    std::ifstream in(r.dir / (name + "_tracks.csv"));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+      std::uint64_t id = 0;
+      unsigned lm = 0;
+      EXPECT_EQ(std::sscanf(line.c_str(), "%lu,%u", &id, &lm), 2) << line;
+      r.track_landmark[id] = lm;
+    }
+  }
+  return r;
+}
+
+long long frameIndex(Timestamp stamp, double rate_hz) {
+  return std::llround(static_cast<double>(stamp - kStart) * 1e-9 * rate_hz);
+}
+
+std::vector<const FeatureFrame*> frames(const SimRun& r) {
+  std::vector<const FeatureFrame*> out;
+  for (const auto& m : r.data) {
+    if (const auto* f = std::get_if<FeatureFrame>(&m.data)) out.push_back(f);
+  }
+  return out;
+}
+
+// The camera faults at raised rates, with the default trigger jitter and velocity noise, a
+// time-offset step, and pixel noise: every feature reprojects (within 5 σ of the pixel noise)
+// onto the landmark the lists say it shows, at the stamp plus the listed offset; a wrong one is
+// at least jump_min_px from its own landmark; the onsets are on the keyframe grid; the rates
+// are the configured ones.
+TEST(SimCameraFaults, EveryKindAtItsRateOnGridFramesAndNowhereElse) {
+  const SimRun r = simulate(
+      "{scenario: urban, duration_s: 240, seed: 3, truth: {cam0: {dt_s: 0.015}},"
+      " faults: {camera: {track_jump_rate: 0.02, track_switch_rate: 0.01, wrong_frame_rate: 0.2,"
+      " dt_steps: [[120.0, 0.03]]}}}",
+      {{"cam0", "camera"}}, "rates");
+  const CameraSetup setup;
+  const auto& world = r.source->scenario().world;
+  const auto& traj = r.source->scenario().trajectory;
+  // What the lists say about each (stamp, feature).
+  std::map<Timestamp, double> offset;
+  std::map<std::pair<Timestamp, std::uint64_t>, std::int64_t> shown;  // −1: dropped
+  std::map<Timestamp, std::vector<std::uint64_t>> wrong_frames;
+  std::set<std::uint64_t> switched;
+  std::set<std::pair<Timestamp, std::uint64_t>> ongoing_switch;
+  size_t jumps = 0, switches = 0;
+  for (const Row& row : r.faults.at("cam0")) {
+    if (row.kind == "time_offset") {
+      offset[row.stamp] = row.number();
+      continue;
+    }
+    if (row.kind == "wrong_frame") {
+      EXPECT_EQ(frameIndex(row.stamp, setup.rate_hz) % 5, 0) << row.stamp;
+      EXPECT_GE(row.number(), 0.6);
+      wrong_frames[row.stamp] = row.ids;
+      continue;
+    }
+    ASSERT_TRUE(row.kind == "track_jump" || row.kind == "track_switch") << row.kind;
+    ASSERT_EQ(row.ids.size(), 1u);
+    const bool onset = row.kind == "track_jump" || switched.insert(row.ids[0]).second;
+    if (onset) {
+      EXPECT_EQ(frameIndex(row.stamp, setup.rate_hz) % 5, 0) << row.kind << " " << row.stamp;
+      (row.kind == "track_jump" ? jumps : switches)++;
+    } else {
+      ongoing_switch.insert({row.stamp, row.ids[0]});
+    }
+    shown[{row.stamp, row.ids[0]}] = static_cast<std::int64_t>(row.number());
+  }
+  EXPECT_TRUE(std::all_of(shown.begin(), shown.end(), [](const auto& s) { return s.second >= -1; }));
+  size_t eligible = 0, grid_frames = 0, listed_wrong = 0, features = 0, dropped_seen = 0;
+  double worst = 0.0;
+  std::vector<double> offsets_before, offsets_after;
+  for (const FeatureFrame* f : frames(r)) {
+    ASSERT_TRUE(offset.count(f->stamp)) << "every frame's offset is listed when it varies";
+    const double dt = offset.at(f->stamp);
+    (toSeconds(f->stamp - kStart) < 120.0 - 0.015 ? offsets_before : offsets_after).push_back(dt);
+    const Pose T_w_c = traj.poseAt(toSeconds(f->stamp - kStart) + dt) * setup.T_b_c;
+    const bool grid = frameIndex(f->stamp, setup.rate_hz) % 5 == 0;
+    const auto wf = wrong_frames.find(f->stamp);
+    const std::set<std::uint64_t> wrong_here = wf == wrong_frames.end()
+                                                   ? std::set<std::uint64_t>{}
+                                                   : std::set<std::uint64_t>(wf->second.begin(), wf->second.end());
+    if (wf != wrong_frames.end()) {  // the share of the live tracks: a dropped one is absent from the frame
+      size_t dropped_here = 0;
+      for (auto it = shown.lower_bound({f->stamp, 0}); it != shown.end() && it->first.first == f->stamp; ++it) {
+        dropped_here += it->second == -1;
+      }
+      const size_t live = f->features.size() + dropped_here;
+      EXPECT_EQ(wf->second.size(), static_cast<size_t>(std::ceil(0.7 * live - 1e-9)));
+    }
+    if (grid && !f->features.empty()) ++grid_frames;
+    for (const Feature& feat : f->features) {
+      ++features;
+      const std::uint32_t own = r.track_landmark.at(feat.id);
+      const auto s = shown.find({f->stamp, feat.id});
+      ASSERT_TRUE(s == shown.end() || s->second >= 0) << "a dropped feature is not in the frame";
+      if (grid && !ongoing_switch.count({f->stamp, feat.id})) ++eligible;
+      std::int64_t lm = s == shown.end() ? own : s->second;
+      if (wrong_here.count(feat.id)) {
+        lm = -2;  // a wrong frame's feature: any landmark >= jump_min_px away; found below
+      }
+      Eigen::Vector2d uv_own;
+      ASSERT_TRUE(projectRadtan(setup, T_w_c.inverse() * world.landmarks[own].p_w, uv_own));
+      if (lm == -2) {
+        ++listed_wrong;
+        EXPECT_GT((feat.uv - uv_own).norm(), 5.0 - 5 * 0.7) << "a wrong frame's feature is off its landmark";
+        continue;
+      }
+      Eigen::Vector2d uv;
+      ASSERT_TRUE(projectRadtan(setup, T_w_c.inverse() * world.landmarks[lm].p_w, uv));
+      worst = std::max(worst, (uv - feat.uv).norm());
+      if (lm != own) {
+        ++listed_wrong;
+        EXPECT_GE((uv - uv_own).norm(), 5.0) << "a wrong track jumps at least jump_min_px";
+      }
+    }
+  }
+  for (const auto& [key, lm] : shown) dropped_seen += lm == -1;
+  EXPECT_LT(worst, 6 * 0.7) << "every feature shows the landmark its lists say, at the listed offset";
+  // The rates, against the eligible observations (grid frames, tracks not already switched).
+  const auto near = [](double measured, double expected, double tolerance) {
+    return std::fabs(measured / expected - 1.0) < tolerance;
+  };
+  EXPECT_GT(eligible, 20000u);
+  EXPECT_TRUE(near(static_cast<double>(jumps) / eligible, 0.02, 0.15)) << jumps << " / " << eligible;
+  EXPECT_TRUE(near(static_cast<double>(switches) / eligible, 0.01, 0.2)) << switches << " / " << eligible;
+  EXPECT_TRUE(near(static_cast<double>(wrong_frames.size()) / grid_frames, 0.2, 0.3))
+      << wrong_frames.size() << " / " << grid_frames;
+  EXPECT_GT(listed_wrong, 0u);
+  EXPECT_LT(listed_wrong, features / 5);
+  // The offsets: the truth's, then the step's, each with the default 0.5 ms trigger jitter.
+  for (const auto* v : {&offsets_before, &offsets_after}) {
+    const double expected = v == &offsets_before ? 0.015 : 0.03;
+    double mean = 0, var = 0;
+    for (double x : *v) mean += x / v->size();
+    for (double x : *v) var += (x - mean) * (x - mean) / v->size();
+    EXPECT_NEAR(mean, expected, 1e-4);
+    EXPECT_NEAR(std::sqrt(var), 0.0005, 0.00005);
+  }
+  std::printf("jumps %zu switches %zu of %zu eligible; wrong frames %zu of %zu; dropped %zu\n", jumps, switches,
+              eligible, wrong_frames.size(), grid_frames, dropped_seen);
+}
+
+// (stamp, feature id) → the feature's bytes (pixel, velocity).
+std::map<std::pair<Timestamp, std::uint64_t>, std::string> featureBytes(const SimRun& r, bool velocity = true) {
+  std::map<std::pair<Timestamp, std::uint64_t>, std::string> out;
+  for (const FeatureFrame* f : frames(r)) {
+    for (const Feature& feat : f->features) {
+      std::string b(reinterpret_cast<const char*>(feat.uv.data()), 2 * sizeof(double));
+      if (velocity) b.append(reinterpret_cast<const char*>(feat.velocity_px.data()), 2 * sizeof(double));
+      out[{f->stamp, feat.id}] = b;
+    }
+  }
+  return out;
+}
+
+std::vector<Row> ofKinds(const std::vector<Row>& rows, const std::set<std::string>& kinds) {
+  std::vector<Row> out;
+  for (const Row& r : rows) {
+    if (kinds.count(r.kind)) out.push_back(r);
+  }
+  return out;
+}
+
+bool sameRows(const std::vector<Row>& a, const std::vector<Row>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].stamp != b[i].stamp || a[i].kind != b[i].kind || a[i].ids != b[i].ids || a[i].value != b[i].value) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(SimCameraFaults, EachKindOffLeavesTheOtherBytesAlone) {
+  const std::string base =
+      "{scenario: urban, duration_s: 120, seed: 5, faults: {camera: {trigger_jitter_s: 0, velocity_noise_px_s: 0,";
+  const std::string off = " track_jump_rate: 0, track_switch_rate: 0, wrong_frame_rate: 0}}}";
+  const SimRun clean = simulate(base + off, {{"cam0", "camera"}}, "clean");
+  const SimRun tracks = simulate(base + " track_jump_rate: 0.02, track_switch_rate: 0.01, wrong_frame_rate: 0}}}",
+                         {{"cam0", "camera"}}, "tracks");
+  const SimRun wrong = simulate(base + " track_jump_rate: 0, track_switch_rate: 0, wrong_frame_rate: 0.2}}}",
+                        {{"cam0", "camera"}}, "wrong");
+  const SimRun both = simulate(base + " track_jump_rate: 0.02, track_switch_rate: 0.01, wrong_frame_rate: 0.2}}}",
+                       {{"cam0", "camera"}}, "both");
+  EXPECT_TRUE(clean.faults.at("cam0").empty()) << "no kind on, nothing listed";
+  EXPECT_EQ(clean.track_landmark, both.track_landmark) << "faults change no track's life";
+  // Each kind's own list does not depend on the other kind.
+  const std::set<std::string> track_kinds{"track_jump", "track_switch"}, frame_kinds{"wrong_frame"};
+  const auto track_rows = ofKinds(tracks.faults.at("cam0"), track_kinds);
+  const auto frame_rows = ofKinds(wrong.faults.at("cam0"), frame_kinds);
+  EXPECT_GT(track_rows.size(), 100u);
+  EXPECT_GT(frame_rows.size(), 10u);
+  EXPECT_TRUE(sameRows(track_rows, ofKinds(both.faults.at("cam0"), track_kinds)));
+  EXPECT_TRUE(sameRows(frame_rows, ofKinds(both.faults.at("cam0"), frame_kinds)));
+  // The data differ from the clean run exactly at the listed entries.
+  const auto reference = featureBytes(clean);
+  for (const SimRun* x : {&tracks, &wrong, &both}) {
+    std::set<std::pair<Timestamp, std::uint64_t>> listed, dropped;
+    for (const Row& row : x->faults.at("cam0")) {
+      for (std::uint64_t id : row.ids) {
+        listed.insert({row.stamp, id});
+        if (row.kind == "track_switch" && row.value == "-1") dropped.insert({row.stamp, id});
+      }
+    }
+    const auto bytes = featureBytes(*x);
+    size_t differing = 0;
+    for (const auto& [key, b] : reference) {
+      const auto it = bytes.find(key);
+      if (it == bytes.end()) {
+        EXPECT_TRUE(dropped.count(key)) << "a feature is missing but not listed as dropped";
+        continue;
+      }
+      if (it->second != b) {
+        ++differing;
+        EXPECT_TRUE(listed.count(key)) << "a feature differs but is not listed: " << key.first << " " << key.second;
+      } else {
+        EXPECT_FALSE(listed.count(key) && !dropped.count(key)) << "a listed feature is unchanged";
+      }
+    }
+    for (const auto& [key, b] : bytes) EXPECT_TRUE(reference.count(key)) << "no feature appears from nowhere";
+    EXPECT_GT(differing, 100u);
+    EXPECT_EQ(frames(*x).size(), frames(clean).size());
+  }
+  // Velocity noise: the pixels stay, every velocity changes by the configured σ.
+  const SimRun noisy = simulate(base + off + "", {{"cam0", "camera"}}, "velocity_off");  // same as clean
+  EXPECT_EQ(featureBytes(noisy), reference);
+  const SimRun velocity = simulate("{scenario: urban, duration_s: 120, seed: 5, faults: {camera: {trigger_jitter_s: 0,"
+                           " velocity_noise_px_s: 4, track_jump_rate: 0, track_switch_rate: 0}}}",
+                           {{"cam0", "camera"}}, "velocity");
+  EXPECT_EQ(featureBytes(velocity, false), featureBytes(clean, false));
+  double sum2 = 0;
+  size_t n = 0;
+  const auto fa = frames(clean), fb = frames(velocity);
+  ASSERT_EQ(fa.size(), fb.size());
+  for (size_t i = 0; i < fa.size(); ++i) {
+    ASSERT_EQ(fa[i]->features.size(), fb[i]->features.size());
+    for (size_t j = 0; j < fa[i]->features.size(); ++j) {
+      const Eigen::Vector2d d = fb[i]->features[j].velocity_px - fa[i]->features[j].velocity_px;
+      sum2 += d.squaredNorm();
+      n += 2;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 4.0, 0.1);
+  EXPECT_TRUE(velocity.faults.at("cam0").empty()) << "velocity noise is not a fault";
+}
+
+TEST(SimCameraFaults, LossAndDarknessAreListedFrameByFrame) {
+  const SimRun r = simulate("{scenario: urban, duration_s: 20, camera: {loss: [[3.0, 4.0]], darkness: [[6.0, 7.55]]}}",
+                    {{"cam0", "camera"}}, "loss");
+  std::set<Timestamp> emitted, dark_frames;
+  for (const FeatureFrame* f : frames(r)) {
+    emitted.insert(f->stamp);
+    if (f->features.empty()) dark_frames.insert(f->stamp);
+  }
+  std::set<Timestamp> lost, dark;
+  for (const Row& row : r.faults.at("cam0")) {
+    if (row.kind == "loss") lost.insert(row.stamp);
+    if (row.kind == "darkness") dark.insert(row.stamp);
+  }
+  EXPECT_EQ(lost.size(), 11u);  // frames at 3.0, 3.1, ..., 4.0
+  for (Timestamp t : lost) EXPECT_FALSE(emitted.count(t));
+  EXPECT_EQ(emitted.size() + lost.size(), 201u);
+  EXPECT_EQ(dark, dark_frames);
+  EXPECT_EQ(dark.size(), 16u);  // 6.0 .. 7.5
+}
+
+// With every new kind off the data are those of the simulator before the faults existed: the
+// hash of sim_stream_dump's 12 s of all four sensors with seed 7, as measured on the commit
+// before them. (If the simulation changes on purpose, this hash changes with it.)
+TEST(SimFaults, EveryKindOffGivesTheBytesOfBefore) {
+  const fs::path file = fs::temp_directory_path() / "vilog_sim_faults_off.bin";
+  const std::string off =
+      "\"faults: {camera: {track_jump_rate: 0, track_switch_rate: 0, trigger_jitter_s: 0, velocity_noise_px_s: 0},"
+      " lidar: {spurious_rate: 0}}, corridor: false\"";
+  ASSERT_EQ(std::system((std::string(SIM_STREAM_DUMP) + " " + file.string() + " 7 12 " + off).c_str()), 0);
+  FILE* pipe = popen(("sha256sum " + file.string()).c_str(), "r");
+  char buf[128] = {0};
+  ASSERT_NE(fgets(buf, sizeof(buf), pipe), nullptr);
+  pclose(pipe);
+  EXPECT_EQ(std::string(buf).substr(0, 64), "c4ac1b1012d416f7616110ea641d00de16433d5a04d48272a57326dbc2371cbc");
+}
+
+TEST(SimFaults, BadFaultParametersNameTheirKey) {
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{faults: {camera: {wrong_frame_share: 0.5}}}", "source.faults.camera.wrong_frame_share"},
+           {"{faults: {camera: {track_jump_rate: 0.7, track_switch_rate: 0.7}}}", "source.faults.camera.track_switch_rate"},
+           {"{faults: {camera: {dt_steps: [[5, 0.1], [4, 0.2]]}}}", "source.faults.camera.dt_steps[1]"},
+           {"{faults: {lidar: {moving_objects: [{t_s: 3, speed_mps: 0}]}}}", "source.faults.lidar.moving_objects[0].speed_mps"}}) {
+    SimSource source;
+    source.configure(YAML::Load(yaml), PluginContext{"source", "source", "", nullptr});
+    SourceContext context;
+    context.sensors.push_back(SensorRequest{"cam0", "camera", "", YAML::Node()});
+    try {
+      source.open(context);
+      ADD_FAILURE() << "expected a ConfigError for " << yaml;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.keyPath(), key);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vilog::sim
