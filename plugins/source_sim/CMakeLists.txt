@@ -17,6 +17,7 @@ set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lidar_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mav_scenario.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/moving_object.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/random_stream.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ray_caster.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sensor_setup.cpp

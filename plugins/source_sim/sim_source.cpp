@@ -101,7 +101,6 @@ void SimSource::open(const SourceContext& context) {
   const YAML::Node faults = child(params_, "faults");
   const CameraFaults camera_faults = readCameraFaults(child(faults, "camera"), "source.faults.camera");
   const LidarFaults lidar_faults = readLidarFaults(child(faults, "lidar"), "source.faults.lidar");
-  (void)lidar_faults;
   streams_.clear();
   for (const auto& s : context.sensors) {
     const YAML::Node t = child(truth, s.name);
@@ -183,8 +182,9 @@ void SimSource::open(const SourceContext& context) {
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       lidars_.push_back(x);
-      stream.make = [this, x, duration] {
-        return std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_);
+      stream.make = [this, x, duration, lidar_faults] {
+        return std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_,
+                                                lidar_faults, scenario_->world.ground_z);
       };
     } else {
       const YAML::Node m = child(params_, "gnss");

@@ -355,6 +355,157 @@ TEST(SimCameraFaults, LossAndDarknessAreListedFrameByFrame) {
   EXPECT_EQ(dark.size(), 16u);  // 6.0 .. 7.5
 }
 
+std::vector<const PointCloud*> clouds(const SimRun& r) {
+  std::vector<const PointCloud*> out;
+  for (const auto& m : r.data) {
+    if (const auto* c = std::get_if<PointCloud>(&m.data)) out.push_back(c);
+  }
+  return out;
+}
+
+// A point's ray within its sweep: (column time, ring).
+using RayKey = std::pair<float, std::uint16_t>;
+
+std::map<RayKey, std::string> pointsByRay(const PointCloud& c) {
+  std::map<RayKey, std::string> out;
+  for (const LidarPoint& p : c.points) {
+    std::string b(reinterpret_cast<const char*>(&p.x), 4 * sizeof(float));
+    out[{p.time_offset_s, p.ring}] = b;
+  }
+  return out;
+}
+
+std::map<Timestamp, std::map<std::string, std::set<std::uint64_t>>> listedPoints(const std::vector<Row>& rows) {
+  std::map<Timestamp, std::map<std::string, std::set<std::uint64_t>>> out;
+  for (const Row& row : rows) out[row.stamp][row.kind].insert(row.ids.begin(), row.ids.end());
+  return out;
+}
+
+// Spurious returns at their rate and a moving object, each differing from the clean sweeps
+// exactly at the points it lists; each kind's list the same with the other kind on or off.
+TEST(SimLidarFaults, SpuriousReturnsAndMovingObjectOnlyWhereListed) {
+  const std::string base = "{scenario: urban, duration_s: 45, seed: 2, lidar: {columns: 256}, faults: {lidar: {";
+  const std::string object = "moving_objects: [{t_s: 38, speed_mps: 3, ahead_m: 12, crossing_m: 30}]";
+  const SimRun clean = simulate(base + "spurious_rate: 0}}}", {{"lidar0", "lidar"}}, "lidar_clean");
+  const SimRun spurious = simulate(base + "spurious_rate: 0.01}}}", {{"lidar0", "lidar"}}, "lidar_spurious");
+  const SimRun moving = simulate(base + "spurious_rate: 0, " + object + "}}}", {{"lidar0", "lidar"}}, "lidar_object");
+  const SimRun both = simulate(base + "spurious_rate: 0.01, " + object + "}}}", {{"lidar0", "lidar"}}, "lidar_both");
+  EXPECT_TRUE(clean.faults.at("lidar0").empty());
+  // The object adds points on rays that hit nothing before, which moves later points' indices:
+  // the spurious kind is compared ray by ray (the same rays, plus object rays).
+  EXPECT_TRUE(sameRows(moving.faults.at("lidar0"), ofKinds(both.faults.at("lidar0"), {"moving_object"})));
+  const auto rays = [](const SimRun& r, const std::string& kind) {
+    std::set<std::pair<Timestamp, RayKey>> out;
+    std::map<Timestamp, const PointCloud*> by_stamp;
+    for (const PointCloud* c : clouds(r)) by_stamp[c->stamp] = c;
+    for (const Row& row : ofKinds(r.faults.at("lidar0"), {kind})) {
+      for (std::uint64_t i : row.ids) {
+        const LidarPoint& p = by_stamp.at(row.stamp)->points.at(i);
+        out.insert({row.stamp, {p.time_offset_s, p.ring}});
+      }
+    }
+    return out;
+  };
+  const auto spurious_rays = rays(spurious, "spurious"), both_rays = rays(both, "spurious");
+  const auto object_rays = rays(both, "moving_object");
+  EXPECT_GT(spurious_rays.size(), 1000u);
+  for (const auto& k : spurious_rays) EXPECT_TRUE(both_rays.count(k)) << "a spurious return lost to the object";
+  for (const auto& k : both_rays) EXPECT_TRUE(spurious_rays.count(k) || object_rays.count(k));
+  const auto reference = clouds(clean);
+  for (const SimRun* x : {&spurious, &moving, &both}) {
+    const auto listed = listedPoints(x->faults.at("lidar0"));
+    const auto cs = clouds(*x);
+    ASSERT_EQ(cs.size(), reference.size());
+    size_t points = 0, n_spurious = 0, n_object = 0, object_sweeps = 0;
+    for (size_t k = 0; k < cs.size(); ++k) {
+      ASSERT_EQ(cs[k]->stamp, reference[k]->stamp);
+      const auto it = listed.find(cs[k]->stamp);
+      std::set<std::uint64_t> ids;
+      if (it != listed.end()) {
+        for (const auto& [kind, v] : it->second) {
+          ids.insert(v.begin(), v.end());
+          (kind == "spurious" ? n_spurious : n_object) += v.size();
+          object_sweeps += kind == "moving_object";
+        }
+      }
+      std::set<RayKey> listed_rays;
+      for (std::uint64_t i : ids) {
+        ASSERT_LT(i, cs[k]->points.size());
+        listed_rays.insert({cs[k]->points[i].time_offset_s, cs[k]->points[i].ring});
+      }
+      const auto a = pointsByRay(*reference[k]), b = pointsByRay(*cs[k]);
+      for (size_t i = 0; i < cs[k]->points.size(); ++i) {
+        const LidarPoint& p = cs[k]->points[i];
+        const RayKey key{p.time_offset_s, p.ring};
+        if (ids.count(i)) {
+          EXPECT_TRUE(!a.count(key) || a.at(key) != b.at(key)) << "a listed point is unchanged";
+          continue;
+        }
+        ASSERT_TRUE(a.count(key)) << "an unlisted point that the clean sweep does not have";
+        EXPECT_EQ(a.at(key), b.at(key)) << "an unlisted point differs, sweep " << k << " point " << i;
+      }
+      for (const auto& [key, bytes] : a) {
+        if (!b.count(key)) EXPECT_TRUE(it != listed.end() && it->second.count("moving_object")) << "a point vanished";
+      }
+      points += cs[k]->points.size();
+    }
+    if (x != &moving) {
+      EXPECT_NEAR(static_cast<double>(n_spurious) / points, 0.01, 0.001) << n_spurious << " / " << points;
+    }
+    if (x != &spurious) {
+      EXPECT_GT(object_sweeps, 60u) << "the object is seen while it crosses (10 s)";
+      EXPECT_LE(object_sweeps, 101u);
+      EXPECT_GT(n_object, 20 * object_sweeps);
+    }
+  }
+}
+
+// Noise off: each listed object point lies on the box where the object's definition puts it at
+// the point's time; every other point on the static scene.
+TEST(SimLidarFaults, MovingObjectPointsLieOnTheBox) {
+  const SimRun r = simulate(
+      "{scenario: urban, duration_s: 45, noise: false, lidar: {columns: 512},"
+      " faults: {lidar: {moving_objects: [{t_s: 38, speed_mps: 2, ahead_m: 10, crossing_m: 24, size_m: [4, 2, 1.6]}]}}}",
+      {{"lidar0", "lidar"}}, "lidar_box");
+  const LidarSetup setup;
+  const auto& traj = r.source->scenario().trajectory;
+  const auto& world = r.source->scenario().world;
+  const KinematicState x = traj.at(38.0);
+  Eigen::Vector3d f = x.R_w_b * Eigen::Vector3d::UnitX();
+  f.z() = 0;
+  f.normalize();
+  const Eigen::Vector3d u(-f.y(), f.x(), 0);
+  const auto listed = listedPoints(r.faults.at("lidar0"));
+  size_t on_box = 0, on_scene = 0;
+  double worst_box = 0, worst_scene = 0;
+  for (const PointCloud* c : clouds(r)) {
+    const auto it = listed.find(c->stamp);
+    const std::set<std::uint64_t> ids = it == listed.end() ? std::set<std::uint64_t>{} : it->second.at("moving_object");
+    if (ids.empty() && std::fabs(toSeconds(c->stamp - kStart) - 38.0) > 7.0) continue;
+    for (size_t i = 0; i < c->points.size(); i += (ids.empty() ? 211 : 1)) {
+      const LidarPoint& p = c->points[i];
+      const double t = toSeconds(c->stamp - kStart) + static_cast<double>(p.time_offset_s);
+      const Eigen::Vector3d p_w = traj.poseAt(t) * (setup.T_b_l * Eigen::Vector3d(p.x, p.y, p.z));
+      if (ids.count(i)) {
+        const Eigen::Vector3d centre = Eigen::Vector3d(x.p_w_b.x(), x.p_w_b.y(), world.ground_z + 0.8) + 10.0 * f +
+                                       (t - 38.0) * 2.0 * u;
+        const Eigen::Vector3d q = p_w - centre;
+        const Eigen::Vector3d b(std::fabs(q.dot(u)) - 2.0, std::fabs(q.dot(f)) - 1.0, std::fabs(q.z()) - 0.8);
+        worst_box = std::max(worst_box, std::fabs(b.maxCoeff()));  // 0 on the surface
+        EXPECT_LE(std::fabs(t - 38.0) * 2.0, 12.0 + 1e-6);
+        ++on_box;
+      } else if (i % 211 == 0) {
+        worst_scene = std::max(worst_scene, world.distanceToSurface(p_w));
+        ++on_scene;
+      }
+    }
+  }
+  EXPECT_GT(on_box, 2000u);
+  EXPECT_GT(on_scene, 1000u);
+  EXPECT_LT(worst_box, 1e-3);
+  EXPECT_LT(worst_scene, 1e-3);
+}
+
 // With every new kind off the data are those of the simulator before the faults existed: the
 // hash of sim_stream_dump's 12 s of all four sensors with seed 7, as measured on the commit
 // before them. (If the simulation changes on purpose, this hash changes with it.)
