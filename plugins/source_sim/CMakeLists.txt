@@ -10,6 +10,7 @@ configure_file(speed_profile_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/speed_profi
 set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/corridor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fault_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fault_setup.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_scenario.cpp

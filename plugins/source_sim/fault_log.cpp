@@ -17,8 +17,7 @@ std::string shortest(double v) {
 
 }  // namespace
 
-void writeFaultFiles(const std::string& directory, const std::string& sensor, const FaultLog& log,
-                     const World& world) {
+void writeFaultFiles(const std::string& directory, const std::string& sensor, const FaultLog& log, const World& world) {
   const std::filesystem::path dir(directory);
   {
     const auto path = dir / (sensor + "_faults.csv");
@@ -52,8 +51,8 @@ void writeFaultFiles(const std::string& directory, const std::string& sensor, co
   out << "track_id,landmark_id,x_m,y_m,z_m\n";
   for (const auto& t : log.tracks) {
     const Eigen::Vector3d& p = world.landmarks.at(t.landmark).p_w;
-    out << t.track_id << ',' << t.landmark << ',' << shortest(p.x()) << ',' << shortest(p.y()) << ','
-        << shortest(p.z()) << '\n';
+    out << t.track_id << ',' << t.landmark << ',' << shortest(p.x()) << ',' << shortest(p.y()) << ',' << shortest(p.z())
+        << '\n';
   }
 }
 

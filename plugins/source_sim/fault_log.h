@@ -47,7 +47,6 @@ struct FaultLog {
 /// Writes `<directory>/<sensor>_faults.csv` (header `stamp_ns,kind,ids,value`) and, when the
 /// log has tracks, `<directory>/<sensor>_tracks.csv` (`track_id,landmark_id,x_m,y_m,z_m`, the
 /// landmark's position in `world`). Numbers in shortest round-trip form.
-void writeFaultFiles(const std::string& directory, const std::string& sensor, const FaultLog& log,
-                     const World& world);
+void writeFaultFiles(const std::string& directory, const std::string& sensor, const FaultLog& log, const World& world);
 
 }  // namespace vilog::sim

@@ -130,11 +130,13 @@ ParamSpec faultParameters() {
                 .withDefault(std::to_string(c.keyframe_grid))
                 .range(1, 1e6)
                 .unit("frames"),
-            ParamSpec::real("track_jump_rate", "share of the features of grid frames that jump for that frame to "
-                                               "another landmark's pixel")
+            ParamSpec::real("track_jump_rate",
+                            "share of the features of grid frames that jump for that frame to "
+                            "another landmark's pixel")
                 .withDefault(num(c.track_jump_rate))
                 .range(0, 1),
-            ParamSpec::real("track_switch_rate", "share that jump and follow the other landmark for the rest of the track")
+            ParamSpec::real("track_switch_rate",
+                            "share that jump and follow the other landmark for the rest of the track")
                 .withDefault(num(c.track_switch_rate))
                 .range(0, 1),
             ParamSpec::real("jump_min_px", "a wrong feature is at least this far from its true pixel")
@@ -145,7 +147,8 @@ ParamSpec faultParameters() {
                 .withDefault(num(c.jump_max_px))
                 .range(0, 1e4)
                 .unit("px"),
-            ParamSpec::real("wrong_frame_rate", "share of grid frames in which wrong_frame_share of the tracks are wrong")
+            ParamSpec::real("wrong_frame_rate",
+                            "share of grid frames in which wrong_frame_share of the tracks are wrong")
                 .withDefault(num(c.wrong_frame_rate))
                 .range(0, 1),
             ParamSpec::real("wrong_frame_share", "share of a wrong frame's tracks that are wrong (rounded up)")
@@ -164,29 +167,31 @@ ParamSpec faultParameters() {
                 .unit("px/s")}),
        ParamSpec::map(
            "lidar", "every simulated LiDAR",
-           {ParamSpec::real("spurious_rate", "share of returns replaced by a random range in [min_range_m, max_range_m]")
+           {ParamSpec::real("spurious_rate",
+                            "share of returns replaced by a random range in [min_range_m, max_range_m]")
                 .withDefault(num(l.spurious_rate))
                 .range(0, 1),
             ParamSpec::list(
                 "moving_objects", "boxes crossing in front of the vehicle (seen by the LiDAR only)",
-                ParamSpec::map("object", "a box crossing to the vehicle's left",
-                               {ParamSpec::real("t_s", "true time its centre crosses the vehicle's heading line")
-                                    .required()
-                                    .range(0, 1e6)
-                                    .unit("s"),
-                                ParamSpec::real("speed_mps", "").withDefault(num(m.speed_mps)).greaterThan(0).unit("m/s"),
-                                ParamSpec::real("ahead_m", "crossing point ahead of the vehicle at t_s")
-                                    .withDefault(num(m.ahead_m))
-                                    .range(0, 1e3)
-                                    .unit("m"),
-                                ParamSpec::real("crossing_m", "length of its path, centred on the crossing point")
-                                    .withDefault(num(m.crossing_m))
-                                    .greaterThan(0)
-                                    .unit("m"),
-                                ParamSpec::vector("size_m", 3, "along its motion, across, height")
-                                    .withDefault("[" + num(m.size_m.x()) + ", " + num(m.size_m.y()) + ", " +
-                                                 num(m.size_m.z()) + "]")
-                                    .unit("m")}))
+                ParamSpec::map(
+                    "object", "a box crossing to the vehicle's left",
+                    {ParamSpec::real("t_s", "true time its centre crosses the vehicle's heading line")
+                         .required()
+                         .range(0, 1e6)
+                         .unit("s"),
+                     ParamSpec::real("speed_mps", "").withDefault(num(m.speed_mps)).greaterThan(0).unit("m/s"),
+                     ParamSpec::real("ahead_m", "crossing point ahead of the vehicle at t_s")
+                         .withDefault(num(m.ahead_m))
+                         .range(0, 1e3)
+                         .unit("m"),
+                     ParamSpec::real("crossing_m", "length of its path, centred on the crossing point")
+                         .withDefault(num(m.crossing_m))
+                         .greaterThan(0)
+                         .unit("m"),
+                     ParamSpec::vector("size_m", 3, "along its motion, across, height")
+                         .withDefault("[" + num(m.size_m.x()) + ", " + num(m.size_m.y()) + ", " + num(m.size_m.z()) +
+                                      "]")
+                         .unit("m")}))
                 .withDefault("[]")})});
 }
 

@@ -1,10 +1,10 @@
 #pragma once
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 #include "vilog/parameters.h"
 

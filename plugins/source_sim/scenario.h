@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 
+#include "corridor.h"
 #include "trajectory.h"
 #include "world.h"
 
@@ -15,6 +16,8 @@ struct Scenario {
   double duration_s = 0.0;
   /// Path length of the trajectory over the duration, m (for reports).
   double length_m = 0.0;
+  /// The urban scenario's degenerate corridor, when asked for (present = false otherwise).
+  Corridor corridor;
 };
 
 }  // namespace vilog::sim

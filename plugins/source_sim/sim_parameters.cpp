@@ -99,6 +99,9 @@ ParamSchema SimSource::parameters() const {
            intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)")}),
       // Issue #10 (faults, corridor): camera and LiDAR faults (fault_setup.cpp), the corridor.
       faultParameters(),
+      ParamSpec::boolean("corridor", "urban: a straight 600 m corridor on the route, walls only, nothing else within "
+                                     "100 m (LiDAR degeneracy; opt-in: the default world stays as it is)")
+          .withDefault("false"),
   };
 }
 

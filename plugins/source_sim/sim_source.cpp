@@ -72,10 +72,13 @@ void SimSource::buildScenario(const std::string& config_dir) {
     UrbanOptions options;
     options.duration_s = duration_s_ > 0 ? duration_s_ : 1200.0;
     options.speed_scale = readOr<double>(params_, "speed_scale", 1.0, path);
+    options.corridor = readOr<bool>(params_, "corridor", false, path);
     const std::string profile = readOr<std::string>(params_, "speed_profile", "", path);
     options.speed = profile.empty() ? parseSpeedProfile(builtinSpeedProfileText(), "built-in street00 profile")
                                     : parseSpeedProfile(readFile(resolvePath(config_dir, profile)), profile);
     scenario_ = std::make_unique<Scenario>(makeUrbanScenario(options, seed_));
+  } else if (readOr<bool>(params_, "corridor", false, path)) {
+    throw ConfigError(path + ".corridor", "false: the corridor is part of the urban scenario");
   } else if (scenario_name_ == "mav") {
     scenario_ = std::make_unique<Scenario>(makeMavScenario(duration_s_ > 0 ? duration_s_ : 150.0, seed_));
   } else {
@@ -274,6 +277,18 @@ void SimSource::writeExtras(const std::string& directory) const {
   y << YAML::Key << "seed" << YAML::Value << seed_;
   y << YAML::Key << "duration_s" << YAML::Value << scenario_->duration_s;
   y << YAML::Key << "length_m" << YAML::Value << scenario_->length_m;
+  if (scenario_->corridor.present) {  // the degenerate corridor (corridor.h)
+    const Corridor& c = scenario_->corridor;
+    y << YAML::Key << "corridor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    y << YAML::Key << "a" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.a.x() << c.a.y() << YAML::EndSeq;
+    y << YAML::Key << "b" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.b.x() << c.b.y() << YAML::EndSeq;
+    y << YAML::Key << "half_width_m" << YAML::Value << c.half_width_m << YAML::Key << "wall_height_m"
+      << YAML::Value << c.wall_height_m;
+    y << YAML::Key << "stretch_from_a_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.stretchStart()
+      << c.stretchEnd() << YAML::EndSeq;
+    y << YAML::Key << "stretch_t_s" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.t_enter_s << c.t_exit_s
+      << YAML::EndSeq << YAML::EndMap;
+  }
   y << YAML::Key << "start_time" << YAML::Value << formatSeconds(start_ns_);
   y << YAML::Key << "noise" << YAML::Value << noise_;
   y << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "lat_deg"

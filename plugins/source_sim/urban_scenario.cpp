@@ -4,7 +4,9 @@
 #include <cmath>
 #include <set>
 
+#include "corridor.h"
 #include "random_stream.h"
+#include "vilog/errors.h"
 #include "world_builder.h"
 
 namespace vilog::sim {
@@ -74,7 +76,7 @@ Scenario makeUrbanScenario(const UrbanOptions& o, std::uint64_t seed) {
   scenario.name = "urban";
   scenario.duration_s = o.duration_s;
   const double P = o.block_pitch_m;
-  const int N = o.blocks;
+  const int N = o.corridor ? std::max(o.blocks, 12) : o.blocks;  // room for 6 streets in a line anywhere
 
   // Distance to cover, from the speed profile, sampled at 10 Hz.
   const double h = 0.1;
@@ -93,19 +95,31 @@ Scenario makeUrbanScenario(const UrbanOptions& o, std::uint64_t seed) {
   route_edges.push_back({{ix - 1, iy}, 0});
   double pending = 0.5 * P;  // straight length before the next intersection
   const double R = o.corner_radius_m;
-  while (path.length() + pending < needed) {
+  CorridorPlanner corridor(o.corridor, N, P, 0.3 * needed);
+  corridor.record(ix - 1, iy, 0);
+  auto fits = [&](int cand) {
+    const int nx = ix + kDx[cand], ny = iy + kDy[cand];
+    return nx >= 0 && nx <= N && ny >= 0 && ny <= N && corridor.allowed(ix, iy, cand);
+  };
+  while (path.length() + pending < needed || corridor.pending()) {
+    if (corridor.pending() && path.length() > needed + 100 * P) {
+      throw ConfigError("source.corridor", "a grid where the route finds 6 streets in a line (none found)");
+    }
     // At intersection (ix, iy), arriving with `dir`: choose the next direction.
     int next = dir;
-    for (int attempt = 0; attempt < 16; ++attempt) {
-      const double u = rng.uniform();
-      const int cand = u < 0.5 ? dir : (u < 0.75 ? (dir + 1) % 4 : (dir + 3) % 4);
-      const int nx = ix + kDx[cand], ny = iy + kDy[cand];
-      if (nx >= 0 && nx <= N && ny >= 0 && ny <= N) {
-        next = cand;
-        break;
+    if (!corridor.force(ix, iy, dir, path.length() + pending, next)) {
+      for (int attempt = 0; attempt < 16; ++attempt) {
+        const double u = rng.uniform();
+        const int cand = u < 0.5 ? dir : (u < 0.75 ? (dir + 1) % 4 : (dir + 3) % 4);
+        if (fits(cand)) {
+          next = cand;
+          break;
+        }
+        next = (dir + 1) % 4;  // fallback: a left turn always fits eventually
       }
-      next = (dir + 1) % 4;  // fallback: a left turn always fits eventually
+      if (o.corridor && !fits(next)) next = fits(dir) ? dir : fits((dir + 1) % 4) ? (dir + 1) % 4 : (dir + 3) % 4;
     }
+    corridor.record(ix, iy, next);
     if (next == dir) {
       pending += P;
     } else {
@@ -185,6 +199,9 @@ Scenario makeUrbanScenario(const UrbanOptions& o, std::uint64_t seed) {
   }
   builder.addRoadLandmarks(Eigen::Vector2d(-P + w2, -P + w2), Eigen::Vector2d((N + 1) * P - w2, (N + 1) * P - w2),
                            P, w2, o.ground_landmark_density);
+  scenario.corridor = corridor.corridor();
+  scenario.corridor.half_width_m = w2;
+  buildCorridor(scenario.corridor, scenario.world, builder, scenario.trajectory, o.duration_s);
   builder.finish();
   return scenario;
 }

@@ -19,6 +19,7 @@ struct UrbanOptions {
   double open_block_ratio = 0.1;   // blocks without buildings, besides the open stretch
   double facade_landmark_density = 0.08;  // per m²
   double ground_landmark_density = 0.02;  // per m² of street
+  bool corridor = false;           // the degenerate corridor (corridor.h), opt-in
 };
 
 /// Builds the `urban` scenario: a ground vehicle on a random route through a grid of city blocks
@@ -27,7 +28,9 @@ struct UrbanOptions {
 /// camber, grade and the vehicle's own accelerations; a scene (random stream "world") of boxes
 /// along the streets, poles and trees on the sidewalks, some empty blocks and one long open
 /// stretch on the route (both sides empty: LiDAR degeneracy), landmarks on facades, trees, poles
-/// and the road.
+/// and the road. With `corridor`, the route also drives through the degenerate corridor of
+/// corridor.h (placed from 30 % of the route on; the walk then avoids the streets it closes),
+/// on a grid of at least 12 × 12 blocks, so that a perpendicular street always has room for it.
 Scenario makeUrbanScenario(const UrbanOptions& options, std::uint64_t seed);
 
 }  // namespace vilog::sim

@@ -1,6 +1,8 @@
 // The simulator's faults (issue #10): every kind at its configured rate, counted against the
 // list written beside the data, and nowhere else; each kind's own random stream, so that
 // turning one off leaves the other kinds' entries and every other byte alone.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,8 +12,6 @@
 #include <memory>
 #include <set>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "camera_model.h"
 #include "sim_source.h"
@@ -36,8 +36,8 @@ struct Row {
 struct SimRun {
   std::unique_ptr<SimSource> source;
   std::vector<Measurement> data;
-  std::map<std::string, std::vector<Row>> faults;          // sensor → rows
-  std::map<std::uint64_t, std::uint32_t> track_landmark;   // camera tracks
+  std::map<std::string, std::vector<Row>> faults;         // sensor → rows
+  std::map<std::uint64_t, std::uint32_t> track_landmark;  // camera tracks
   fs::path dir;
 };
 
@@ -73,7 +73,7 @@ std::vector<Row> readFaults(const fs::path& file) {
 }
 
 SimRun simulate(const std::string& params, const std::vector<std::pair<std::string, std::string>>& sensors,
-        const std::string& tag) {
+                const std::string& tag) {
   SimRun r;
   r.source = std::make_unique<SimSource>();
   r.source->configure(YAML::Load(params), PluginContext{"source", "source", "", nullptr});
@@ -268,11 +268,11 @@ TEST(SimCameraFaults, EachKindOffLeavesTheOtherBytesAlone) {
   const std::string off = " track_jump_rate: 0, track_switch_rate: 0, wrong_frame_rate: 0}}}";
   const SimRun clean = simulate(base + off, {{"cam0", "camera"}}, "clean");
   const SimRun tracks = simulate(base + " track_jump_rate: 0.02, track_switch_rate: 0.01, wrong_frame_rate: 0}}}",
-                         {{"cam0", "camera"}}, "tracks");
+                                 {{"cam0", "camera"}}, "tracks");
   const SimRun wrong = simulate(base + " track_jump_rate: 0, track_switch_rate: 0, wrong_frame_rate: 0.2}}}",
-                        {{"cam0", "camera"}}, "wrong");
+                                {{"cam0", "camera"}}, "wrong");
   const SimRun both = simulate(base + " track_jump_rate: 0.02, track_switch_rate: 0.01, wrong_frame_rate: 0.2}}}",
-                       {{"cam0", "camera"}}, "both");
+                               {{"cam0", "camera"}}, "both");
   EXPECT_TRUE(clean.faults.at("cam0").empty()) << "no kind on, nothing listed";
   EXPECT_EQ(clean.track_landmark, both.track_landmark) << "faults change no track's life";
   // Each kind's own list does not depend on the other kind.
@@ -315,9 +315,10 @@ TEST(SimCameraFaults, EachKindOffLeavesTheOtherBytesAlone) {
   // Velocity noise: the pixels stay, every velocity changes by the configured σ.
   const SimRun noisy = simulate(base + off + "", {{"cam0", "camera"}}, "velocity_off");  // same as clean
   EXPECT_EQ(featureBytes(noisy), reference);
-  const SimRun velocity = simulate("{scenario: urban, duration_s: 120, seed: 5, faults: {camera: {trigger_jitter_s: 0,"
-                           " velocity_noise_px_s: 4, track_jump_rate: 0, track_switch_rate: 0}}}",
-                           {{"cam0", "camera"}}, "velocity");
+  const SimRun velocity = simulate(
+      "{scenario: urban, duration_s: 120, seed: 5, faults: {camera: {trigger_jitter_s: 0,"
+      " velocity_noise_px_s: 4, track_jump_rate: 0, track_switch_rate: 0}}}",
+      {{"cam0", "camera"}}, "velocity");
   EXPECT_EQ(featureBytes(velocity, false), featureBytes(clean, false));
   double sum2 = 0;
   size_t n = 0;
@@ -337,7 +338,7 @@ TEST(SimCameraFaults, EachKindOffLeavesTheOtherBytesAlone) {
 
 TEST(SimCameraFaults, LossAndDarknessAreListedFrameByFrame) {
   const SimRun r = simulate("{scenario: urban, duration_s: 20, camera: {loss: [[3.0, 4.0]], darkness: [[6.0, 7.55]]}}",
-                    {{"cam0", "camera"}}, "loss");
+                            {{"cam0", "camera"}}, "loss");
   std::set<Timestamp> emitted, dark_frames;
   for (const FeatureFrame* f : frames(r)) {
     emitted.insert(f->stamp);
@@ -445,7 +446,9 @@ TEST(SimLidarFaults, SpuriousReturnsAndMovingObjectOnlyWhereListed) {
         EXPECT_EQ(a.at(key), b.at(key)) << "an unlisted point differs, sweep " << k << " point " << i;
       }
       for (const auto& [key, bytes] : a) {
-        if (!b.count(key)) EXPECT_TRUE(it != listed.end() && it->second.count("moving_object")) << "a point vanished";
+        if (!b.count(key)) {
+          EXPECT_TRUE(it != listed.end() && it->second.count("moving_object")) << "a point vanished";
+        }
       }
       points += cs[k]->points.size();
     }
@@ -465,7 +468,8 @@ TEST(SimLidarFaults, SpuriousReturnsAndMovingObjectOnlyWhereListed) {
 TEST(SimLidarFaults, MovingObjectPointsLieOnTheBox) {
   const SimRun r = simulate(
       "{scenario: urban, duration_s: 45, noise: false, lidar: {columns: 512},"
-      " faults: {lidar: {moving_objects: [{t_s: 38, speed_mps: 2, ahead_m: 10, crossing_m: 24, size_m: [4, 2, 1.6]}]}}}",
+      " faults: {lidar: {moving_objects: [{t_s: 38, speed_mps: 2, ahead_m: 10, crossing_m: 24, size_m: [4, 2, "
+      "1.6]}]}}}",
       {{"lidar0", "lidar"}}, "lidar_box");
   const LidarSetup setup;
   const auto& traj = r.source->scenario().trajectory;
@@ -487,8 +491,8 @@ TEST(SimLidarFaults, MovingObjectPointsLieOnTheBox) {
       const double t = toSeconds(c->stamp - kStart) + static_cast<double>(p.time_offset_s);
       const Eigen::Vector3d p_w = traj.poseAt(t) * (setup.T_b_l * Eigen::Vector3d(p.x, p.y, p.z));
       if (ids.count(i)) {
-        const Eigen::Vector3d centre = Eigen::Vector3d(x.p_w_b.x(), x.p_w_b.y(), world.ground_z + 0.8) + 10.0 * f +
-                                       (t - 38.0) * 2.0 * u;
+        const Eigen::Vector3d centre =
+            Eigen::Vector3d(x.p_w_b.x(), x.p_w_b.y(), world.ground_z + 0.8) + 10.0 * f + (t - 38.0) * 2.0 * u;
         const Eigen::Vector3d q = p_w - centre;
         const Eigen::Vector3d b(std::fabs(q.dot(u)) - 2.0, std::fabs(q.dot(f)) - 1.0, std::fabs(q.z()) - 0.8);
         worst_box = std::max(worst_box, std::fabs(b.maxCoeff()));  // 0 on the surface
@@ -504,6 +508,83 @@ TEST(SimLidarFaults, MovingObjectPointsLieOnTheBox) {
   EXPECT_GT(on_scene, 1000u);
   EXPECT_LT(worst_box, 1e-3);
   EXPECT_LT(worst_scene, 1e-3);
+}
+
+// The corridor: straight, >= 300 m of stretch on which a LiDAR (range 100 m) sees nothing but
+// the two wall planes and the ground, and no pole, tree or other building within 100 m; the
+// default route drives through it.
+TEST(SimCorridor, StretchIsStraightWallsOnlyAndDriven) {
+  for (const char* seed : {"1", "2", "3"}) {
+    SCOPED_TRACE(std::string("seed ") + seed);
+    SimSource source;
+    source.configure(YAML::Load(std::string("{scenario: urban, corridor: true, seed: ") + seed + "}"),
+                     PluginContext{"source", "source", "", nullptr});
+    source.open(SourceContext{});
+    const Scenario& sc = source.scenario();
+    const Corridor& c = sc.corridor;
+    ASSERT_TRUE(c.present);
+    EXPECT_NEAR((c.b - c.a).norm(), 600.0, 1e-9);
+    EXPECT_GE(c.stretchEnd() - c.stretchStart(), 300.0);
+    ASSERT_GE(c.t_enter_s, 30.0) << "not on the static start";
+    ASSERT_GT(c.t_exit_s, c.t_enter_s);
+    EXPECT_LT(c.t_exit_s, sc.duration_s) << "the default 1200 s drive through it";
+    const Eigen::Vector2d d = c.axis(), left(-d.y(), d.x());
+    const Eigen::Vector2d first = sc.trajectory.poseAt(c.t_enter_s).p.head<2>() - c.a;
+    const Eigen::Vector2d last = sc.trajectory.poseAt(c.t_exit_s - 0.1).p.head<2>() - c.a;
+    EXPECT_GE(std::fabs(last.dot(d) - first.dot(d)), 300.0) << "the vehicle drives the whole stretch";
+    const LidarSetup lidar;
+    size_t hits = 0, walls = 0;
+    for (double t = c.t_enter_s; t < c.t_exit_s; t += 4.0) {
+      const Pose T_w_l = sc.trajectory.poseAt(t) * lidar.T_b_l;
+      const Eigen::Vector2d xy = T_w_l.p.head<2>();
+      ASSERT_TRUE(c.inStretch(xy));
+      for (const Cylinder& k : sc.world.cylinders) {
+        ASSERT_GE(std::hypot(k.cx - xy.x(), k.cy - xy.y()) - k.r, 100.0) << "a pole or trunk within 100 m";
+      }
+      for (const Sphere& k : sc.world.spheres) {
+        ASSERT_GE((k.c.head<2>() - xy).norm() - k.r, 100.0) << "a crown within 100 m";
+      }
+      for (const Box& b : sc.world.boxes) {
+        const Eigen::Vector2d q = xy.cwiseMax(b.lo.head<2>()).cwiseMin(b.hi.head<2>());
+        if ((q - xy).norm() >= 100.0) continue;
+        const double lat0 = (b.lo.head<2>() - c.a).dot(left), lat1 = (b.hi.head<2>() - c.a).dot(left);
+        EXPECT_NEAR(std::min(std::fabs(lat0), std::fabs(lat1)), c.half_width_m, 1e-9)
+            << "a box within 100 m that is not a wall";
+        EXPECT_GE(b.hi.z() - b.lo.z(), 30.0 - 1e-9);
+      }
+      for (int az = 0; az < 360; az += 3) {
+        for (int el = -15; el <= 15; el += 2) {
+          const double a = az * M_PI / 180.0, e = el * M_PI / 180.0;
+          const Eigen::Vector3d dir(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+          RayHit hit;
+          if (!source.caster().cast(T_w_l.p, dir, 100.0, hit)) continue;
+          ++hits;
+          const Eigen::Vector3d p = T_w_l.p + hit.t * dir;
+          if (hit.kind == SurfaceKind::kGround) {
+            EXPECT_NEAR(p.z(), sc.world.ground_z, 1e-9);
+            continue;
+          }
+          ASSERT_EQ(hit.kind, SurfaceKind::kBuilding);
+          EXPECT_NEAR(std::fabs((p.head<2>() - c.a).dot(left)), c.half_width_m, 1e-6) << "a hit off the wall planes";
+          EXPECT_NEAR(hit.normal.head<2>().dot(d), 0.0, 1e-12);
+          ++walls;
+        }
+      }
+    }
+    EXPECT_GT(hits, 10000u);
+    EXPECT_GT(walls, hits / 3);
+  }
+}
+
+TEST(SimCorridor, OnlyForTheUrbanScenario) {
+  SimSource source;
+  source.configure(YAML::Load("{scenario: mav, corridor: true}"), PluginContext{"source", "source", "", nullptr});
+  try {
+    source.open(SourceContext{});
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.keyPath(), "source.corridor");
+  }
 }
 
 // With every new kind off the data are those of the simulator before the faults existed: the
@@ -525,9 +606,11 @@ TEST(SimFaults, EveryKindOffGivesTheBytesOfBefore) {
 TEST(SimFaults, BadFaultParametersNameTheirKey) {
   for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
            {"{faults: {camera: {wrong_frame_share: 0.5}}}", "source.faults.camera.wrong_frame_share"},
-           {"{faults: {camera: {track_jump_rate: 0.7, track_switch_rate: 0.7}}}", "source.faults.camera.track_switch_rate"},
+           {"{faults: {camera: {track_jump_rate: 0.7, track_switch_rate: 0.7}}}",
+            "source.faults.camera.track_switch_rate"},
            {"{faults: {camera: {dt_steps: [[5, 0.1], [4, 0.2]]}}}", "source.faults.camera.dt_steps[1]"},
-           {"{faults: {lidar: {moving_objects: [{t_s: 3, speed_mps: 0}]}}}", "source.faults.lidar.moving_objects[0].speed_mps"}}) {
+           {"{faults: {lidar: {moving_objects: [{t_s: 3, speed_mps: 0}]}}}",
+            "source.faults.lidar.moving_objects[0].speed_mps"}}) {
     SimSource source;
     source.configure(YAML::Load(yaml), PluginContext{"source", "source", "", nullptr});
     SourceContext context;
