@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "camera_model.h"
 
@@ -29,10 +30,11 @@ CameraGenerator::CameraGenerator(const CameraSetup& setup, const Trajectory& tra
     faults_setup_.trigger_jitter_s = 0.0;
     faults_setup_.velocity_noise_px_s = 0.0;
   }
-  faults_.notes.push_back("keyframe_grid: " + std::to_string(faults_setup_.keyframe_grid) +
-                          " (track_jump, track_switch and wrong_frame start on frames k = 0 mod grid, "
-                          "k = (stamp_ns - " + std::to_string(start_ns_) + ") * rate_hz / 1e9, rate_hz " +
-                          std::to_string(setup_.rate_hz) + ")");
+  std::ostringstream note;
+  note << "keyframe_grid: " << faults_setup_.keyframe_grid
+       << " (track_jump, track_switch and wrong_frame start on frames k = 0 mod keyframe_grid, k = round((stamp_ns - "
+       << start_ns_ << ") * rate_hz / 1e9), rate_hz " << setup_.rate_hz << ")";
+  faults_.notes.push_back(note.str());
 }
 
 bool CameraGenerator::inImage(const Pose& T_w_c, std::uint32_t landmark, Eigen::Vector2d& uv) const {

@@ -43,9 +43,13 @@ class UrbanIgEndToEnd : public ::testing::Test {
     live_output_ = out;
     sim_status_ = runVilog("sim " + config_ + sets_ + " --out " + (root_ / "data").string(), &out);
     sim_output_ = out;
-    // The same data without ground truth: drop the file and its entry in the index.
+    // The same data without ground truth: drop the file and its entry in the index, and the
+    // simulator's lists beside the data (truth, faults, outliers), which the estimator never reads.
     fs::copy(root_ / "data", root_ / "data_no_gt", fs::copy_options::recursive);
     fs::remove(root_ / "data_no_gt" / "groundtruth.tum");
+    for (const char* extra : {"truth.yaml", "imu0_faults.csv", "gnss0_faults.csv", "gnss_outliers.csv"}) {
+      extras_found_ += fs::remove(root_ / "data_no_gt" / extra) ? 1 : 0;
+    }
     YAML::Node index = YAML::LoadFile((root_ / "data_no_gt" / "dataset.yaml").string());
     index.remove("ground_truth");
     std::ofstream(root_ / "data_no_gt" / "dataset.yaml") << "# vilog data set\n" << index << "\n";
@@ -69,13 +73,14 @@ class UrbanIgEndToEnd : public ::testing::Test {
   static fs::path root_;
   static std::string config_, sets_, live_output_, sim_output_, replay_output_, no_gt_output_;
   static int live_status_, sim_status_, replay_status_, no_gt_status_;
+  static int extras_found_;
 };
 
 fs::path UrbanIgEndToEnd::root_;
 std::string UrbanIgEndToEnd::config_, UrbanIgEndToEnd::sets_, UrbanIgEndToEnd::live_output_,
     UrbanIgEndToEnd::sim_output_, UrbanIgEndToEnd::replay_output_, UrbanIgEndToEnd::no_gt_output_;
 int UrbanIgEndToEnd::live_status_ = -1, UrbanIgEndToEnd::sim_status_ = -1,
-    UrbanIgEndToEnd::replay_status_ = -1, UrbanIgEndToEnd::no_gt_status_ = -1;
+    UrbanIgEndToEnd::replay_status_ = -1, UrbanIgEndToEnd::no_gt_status_ = -1, UrbanIgEndToEnd::extras_found_ = 0;
 
 TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
   ASSERT_EQ(live_status_, 0) << live_output_;
@@ -114,8 +119,10 @@ TEST_F(UrbanIgEndToEnd, FolderReplayGivesTheSameOutputBytes) {
   }
 }
 
+// Ground truth, the simulator's truth.yaml and its fault lists removed: the same outputs.
 TEST_F(UrbanIgEndToEnd, GroundTruthDoesNotLeakIntoTheEstimate) {
   ASSERT_EQ(no_gt_status_, 0) << no_gt_output_;
+  EXPECT_EQ(extras_found_, 4) << "the simulator wrote truth.yaml and every stream's fault list";
   for (const char* file : {"trajectory.tum", "trajectory_realtime.tum", "calibration.csv",
                            "topology.csv"}) {
     EXPECT_EQ(readFile(root_ / "replay" / file), readFile(root_ / "no_gt" / file)) << file;

@@ -15,6 +15,9 @@
 
 #include "camera_model.h"
 #include "sim_source.h"
+#include "stream_bytes.h"
+#include "vilog/dataset/folder_reader.h"
+#include "vilog/dataset/folder_writer.h"
 #include "vilog/errors.h"
 
 namespace vilog::sim {
@@ -585,6 +588,93 @@ TEST(SimCorridor, OnlyForTheUrbanScenario) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.keyPath(), "source.corridor");
   }
+}
+
+// A data set of all four sensors as `vilog sim` writes it (the lists beside it by writeExtras)
+// reads back through the folder format to the same bytes with the lists deleted: the reader
+// ignores them, so a run through the `folder` source cannot depend on them.
+TEST(SimFaults, FolderReadsTheSameDataWithTheListsDeleted) {
+  const std::vector<std::pair<std::string, std::string>> sensors{
+      {"imu0", "imu"}, {"cam0", "camera"}, {"lidar0", "lidar"}, {"gnss0", "gnss"}};
+  const SimRun r = simulate(
+      "{scenario: urban, duration_s: 6, lidar: {columns: 64, loss: [[4, 4.5]]}, imu: {loss: [[5, 5.1]]},"
+      " faults: {camera: {wrong_frame_rate: 0.5, track_jump_rate: 0.05}, lidar: {spurious_rate: 0.05,"
+      " moving_objects: [{t_s: 3}]}}}",
+      sensors, "folder");
+  dataset::FolderWriter writer;
+  writer.open(r.dir.string(), {{"imu0", dataset::SensorKind::kImu},
+                               {"cam0", dataset::SensorKind::kCamera},
+                               {"lidar0", dataset::SensorKind::kLidar},
+                               {"gnss0", dataset::SensorKind::kGnss}});
+  for (const auto& m : r.data) writer.write(m);
+  writer.writeGroundTruth(r.source->groundTruth());
+  writer.close();
+  auto bytes = [](const fs::path& dir) {
+    dataset::FolderReader reader;
+    reader.open(dir.string());
+    std::string out;
+    Measurement m;
+    while (reader.next(m)) test::appendBytes(m, out);
+    return out;
+  };
+  const std::string with_lists = bytes(r.dir);
+  std::string live;
+  for (const auto& m : r.data) test::appendBytes(m, live);
+  EXPECT_EQ(with_lists, live);
+  size_t deleted = 0;
+  for (const char* f : {"imu0_faults.csv", "cam0_faults.csv", "cam0_tracks.csv", "lidar0_faults.csv",
+                        "gnss0_faults.csv", "gnss_outliers.csv", "truth.yaml"}) {
+    deleted += fs::remove(r.dir / f);
+  }
+  EXPECT_EQ(deleted, 7u);
+  EXPECT_EQ(bytes(r.dir), with_lists);
+  // Every kind asked for is in the lists that were deleted.
+  std::set<std::string> kinds;
+  for (const auto& [sensor, rows] : r.faults) {
+    for (const Row& row : rows) kinds.insert(sensor + ":" + row.kind);
+  }
+  for (const char* k : {"imu0:loss", "cam0:time_offset", "cam0:wrong_frame", "cam0:track_jump", "lidar0:loss",
+                        "lidar0:spurious", "lidar0:moving_object"}) {
+    EXPECT_TRUE(kinds.count(k)) << k;
+  }
+}
+
+// GNSS and IMU: the multipath outliers are gnss_outliers.csv's; every fix or sample an outage or
+// a loss removed is listed, and none of them is in the stream.
+TEST(SimFaults, GnssAndImuListsMatchTheirStreams) {
+  const SimRun r = simulate(
+      "{scenario: urban, duration_s: 300, gnss: {rate_hz: 10, outlier_rate: 0.05, outages: [[100, 130]],"
+      " loss: [[200, 210]]}, imu: {loss: [[50, 51]]}}",
+      {{"imu0", "imu"}, {"gnss0", "gnss"}}, "gnss");
+  std::map<std::string, std::set<Timestamp>> emitted;
+  for (const auto& m : r.data) emitted[m.sensor].insert(stampOf(m.data));
+  std::map<std::string, std::set<Timestamp>> by_kind;
+  for (const auto& [sensor, rows] : r.faults) {
+    for (const Row& row : rows) {
+      by_kind[sensor + ":" + row.kind].insert(row.stamp);
+      if (row.kind == "multipath") {
+        EXPECT_TRUE(emitted[sensor].count(row.stamp));
+        EXPECT_GE(row.number(), 2.0 - 1e-9);
+        EXPECT_LE(row.number(), 20.0 + 1e-9);
+      } else {
+        EXPECT_FALSE(emitted[sensor].count(row.stamp)) << sensor << " " << row.kind << " " << row.stamp;
+      }
+    }
+  }
+  EXPECT_EQ(by_kind["gnss0:outage"].size(), 300u);  // 30 s at 10 Hz
+  EXPECT_EQ(by_kind["gnss0:loss"].size(), 100u);
+  EXPECT_EQ(by_kind["imu0:loss"].size(), 201u);  // 50.000, 50.005, ..., 51.000 s
+  EXPECT_EQ(emitted["gnss0"].size() + 400u, 2997u);
+  std::ifstream csv(r.dir / "gnss_outliers.csv");
+  std::set<Timestamp> outliers;
+  std::string line;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    outliers.insert(std::stoll(line.substr(line.find(',') + 1)));
+  }
+  EXPECT_EQ(outliers, by_kind["gnss0:multipath"]);
+  const double share = static_cast<double>(outliers.size()) / emitted["gnss0"].size();
+  EXPECT_NEAR(share, 0.05, 0.015);
 }
 
 // With every new kind off the data are those of the simulator before the faults existed: the
