@@ -677,6 +677,33 @@ TEST(SimFaults, GnssAndImuListsMatchTheirStreams) {
   EXPECT_NEAR(share, 0.05, 0.015);
 }
 
+// writeExtras() before the streams are read to their end regenerates the lists from the
+// streams' seeds: the same files as after reading everything.
+TEST(SimFaults, ListsOfUnfinishedStreamsAreRegenerated) {
+  const std::string params =
+      "{scenario: urban, duration_s: 8, lidar: {columns: 64}, faults: {camera: {track_jump_rate: 0.05}}}";
+  const std::vector<std::pair<std::string, std::string>> sensors{{"cam0", "camera"}, {"lidar0", "lidar"}};
+  const SimRun full = simulate(params, sensors, "regen_full");
+  SimSource partial;
+  partial.configure(YAML::Load(params), PluginContext{"source", "source", "", nullptr});
+  SourceContext context;
+  for (const auto& [name, plugin] : sensors) context.sensors.push_back(SensorRequest{name, plugin, "", YAML::Node()});
+  partial.open(context);
+  Measurement m;
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(partial.next(m));
+  const fs::path dir = fs::temp_directory_path() / "vilog_sim_faults_regen_partial";
+  fs::remove_all(dir);
+  partial.writeExtras(dir.string());
+  for (const char* f : {"cam0_faults.csv", "cam0_tracks.csv", "lidar0_faults.csv"}) {
+    std::ifstream a(full.dir / f), b(dir / f);
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_GT(sa.str().size(), 100u) << f;
+    EXPECT_EQ(sa.str(), sb.str()) << f;
+  }
+}
+
 // With every new kind off the data are those of the simulator before the faults existed: the
 // hash of sim_stream_dump's 12 s of all four sensors with seed 7, as measured on the commit
 // before them. (If the simulation changes on purpose, this hash changes with it.)
