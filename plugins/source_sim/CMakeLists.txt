@@ -10,11 +10,15 @@ configure_file(speed_profile_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/speed_profi
 set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/corridor.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fault_log.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fault_setup.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_scenario.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gnss_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lidar_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mav_scenario.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/moving_object.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/random_stream.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ray_caster.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sensor_setup.cpp

@@ -6,6 +6,7 @@
 #include <iomanip>
 
 #include "camera_generator.h"
+#include "fault_setup.h"
 #include "file_scenario.h"
 #include "imu_generator.h"
 #include "lidar_generator.h"
@@ -71,10 +72,13 @@ void SimSource::buildScenario(const std::string& config_dir) {
     UrbanOptions options;
     options.duration_s = duration_s_ > 0 ? duration_s_ : 1200.0;
     options.speed_scale = readOr<double>(params_, "speed_scale", 1.0, path);
+    options.corridor = readOr<bool>(params_, "corridor", false, path);
     const std::string profile = readOr<std::string>(params_, "speed_profile", "", path);
     options.speed = profile.empty() ? parseSpeedProfile(builtinSpeedProfileText(), "built-in street00 profile")
                                     : parseSpeedProfile(readFile(resolvePath(config_dir, profile)), profile);
     scenario_ = std::make_unique<Scenario>(makeUrbanScenario(options, seed_));
+  } else if (readOr<bool>(params_, "corridor", false, path)) {
+    throw ConfigError(path + ".corridor", "false: the corridor is part of the urban scenario");
   } else if (scenario_name_ == "mav") {
     scenario_ = std::make_unique<Scenario>(makeMavScenario(duration_s_ > 0 ? duration_s_ : 150.0, seed_));
   } else {
@@ -97,6 +101,9 @@ void SimSource::open(const SourceContext& context) {
   buildScenario(context.config_dir.empty() ? config_dir_ : context.config_dir);
   const double duration = scenario_->duration_s;
   const YAML::Node truth = child(params_, "truth");
+  const YAML::Node faults = child(params_, "faults");
+  const CameraFaults camera_faults = readCameraFaults(child(faults, "camera"), "source.faults.camera");
+  const LidarFaults lidar_faults = readLidarFaults(child(faults, "lidar"), "source.faults.lidar");
   streams_.clear();
   for (const auto& s : context.sensors) {
     const YAML::Node t = child(truth, s.name);
@@ -118,7 +125,9 @@ void SimSource::open(const SourceContext& context) {
       x.loss = readIntervals(m, "loss", "source.imu");
       x.noise = noise_;
       imus_.push_back(x);
-      stream.generator = std::make_unique<ImuGenerator>(x, scenario_->trajectory, duration, start_ns_, seed_);
+      stream.make = [this, x, duration] {
+        return std::make_unique<ImuGenerator>(x, scenario_->trajectory, duration, start_ns_, seed_);
+      };
     } else if (s.plugin == "camera") {
       const YAML::Node m = child(params_, "camera");
       CameraSetup x;
@@ -155,8 +164,10 @@ void SimSource::open(const SourceContext& context) {
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       cameras_.push_back(x);
-      stream.generator = std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_,
-                                                           duration, start_ns_, seed_);
+      stream.make = [this, x, duration, camera_faults] {
+        return std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_, duration,
+                                                 start_ns_, seed_, camera_faults);
+      };
     } else if (s.plugin == "lidar") {
       const YAML::Node m = child(params_, "lidar");
       LidarSetup x;
@@ -174,7 +185,10 @@ void SimSource::open(const SourceContext& context) {
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       lidars_.push_back(x);
-      stream.generator = std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_);
+      stream.make = [this, x, duration, lidar_faults] {
+        return std::make_unique<LidarGenerator>(x, scenario_->trajectory, *caster_, duration, start_ns_, seed_,
+                                                lidar_faults, scenario_->world.ground_z);
+      };
     } else {
       const YAML::Node m = child(params_, "gnss");
       GnssSetup x;
@@ -197,9 +211,11 @@ void SimSource::open(const SourceContext& context) {
       x.noise = noise_;
       if (!noise_) x.outlier_rate = 0.0;
       gnss_.push_back(x);
-      stream.generator =
-          std::make_unique<GnssGenerator>(x, origin_, scenario_->trajectory, duration, start_ns_, seed_);
+      stream.make = [this, x, duration] {
+        return std::make_unique<GnssGenerator>(x, origin_, scenario_->trajectory, duration, start_ns_, seed_);
+      };
     }
+    stream.generator = stream.make();
     streams_.push_back(std::move(stream));
   }
 }
@@ -211,7 +227,11 @@ bool SimSource::next(Measurement& out) {
     Stream& s = streams_[i];
     if (!s.has_pending && s.generator) {
       s.has_pending = s.generator->next(s.pending);
-      if (!s.has_pending) s.generator.reset();
+      if (!s.has_pending) {
+        s.faults = s.generator->faults();
+        s.finished = true;
+        s.generator.reset();
+      }
     }
     if (s.has_pending) {
       const Timestamp t = stampOf(s.pending);
@@ -257,6 +277,18 @@ void SimSource::writeExtras(const std::string& directory) const {
   y << YAML::Key << "seed" << YAML::Value << seed_;
   y << YAML::Key << "duration_s" << YAML::Value << scenario_->duration_s;
   y << YAML::Key << "length_m" << YAML::Value << scenario_->length_m;
+  if (scenario_->corridor.present) {  // the degenerate corridor (corridor.h)
+    const Corridor& c = scenario_->corridor;
+    y << YAML::Key << "corridor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    y << YAML::Key << "a" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.a.x() << c.a.y() << YAML::EndSeq;
+    y << YAML::Key << "b" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.b.x() << c.b.y() << YAML::EndSeq;
+    y << YAML::Key << "half_width_m" << YAML::Value << c.half_width_m << YAML::Key << "wall_height_m"
+      << YAML::Value << c.wall_height_m;
+    y << YAML::Key << "stretch_from_a_m" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.stretchStart()
+      << c.stretchEnd() << YAML::EndSeq;
+    y << YAML::Key << "stretch_t_s" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.t_enter_s << c.t_exit_s
+      << YAML::EndSeq << YAML::EndMap;
+  }
   y << YAML::Key << "start_time" << YAML::Value << formatSeconds(start_ns_);
   y << YAML::Key << "noise" << YAML::Value << noise_;
   y << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "lat_deg"
@@ -307,6 +339,20 @@ void SimSource::writeExtras(const std::string& directory) const {
   }
   y << YAML::EndMap << YAML::EndMap;
   std::ofstream(std::filesystem::path(directory) / "truth.yaml") << y.c_str() << "\n";
+
+  // Every stream's fault list: the finished stream's own, or regenerated from the stream's
+  // seeds (the same as streamed) when it was not read to its end.
+  for (const Stream& s : streams_) {
+    FaultLog regenerated;
+    if (!s.finished) {
+      std::unique_ptr<StreamGenerator> g = s.make();
+      MeasurementData m;
+      while (g->next(m)) {
+      }
+      regenerated = g->faults();
+    }
+    writeFaultFiles(directory, s.sensor, s.finished ? s.faults : regenerated, scenario_->world);
+  }
 
   // The multipath outliers, regenerated from each GNSS stream's own seed (same as streamed).
   std::ofstream csv(std::filesystem::path(directory) / "gnss_outliers.csv");
