@@ -14,60 +14,69 @@ source:
   seed: 1
   speed_scale: 1.0
   origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }
-  # The truth the estimator has to find (what `sensors:` says is only its initial guess).
+  # The truth the estimator has to find, and all the simulator reads of each sensor (rate,
+  # intrinsics, calibration): `sensors:` below is only the estimator's guess, and differs from
+  # this as a hand-measured calibration would (extrinsics ~2 cm and 0.5 deg on every axis, the
+  # lever arm 2 cm on every axis, time offsets 0).
   truth:
+    imu0: { rate_hz: 200 }
     cam0:
-      T_b_c:   # i2Nav-Robot camera.left.T_imu_cam; the estimator's guess (sensors.cam0) is 2 cm off in y
+      rate_hz: 10
+      intrinsics: { fx: 1064.8950, fy: 1065.2546, cx: 801.4049, cy: 624.6878, width: 1600, height: 1200,
+                    distortion: [-0.1516, 0.0942, 0.000169, -0.000142, -0.0229] }
+      T_b_c:   # i2Nav-Robot camera.left.T_imu_cam
         matrix: [[0.00549192, -0.00206914, 0.99998278, 0.09],
-                 [0.99998051, -0.00295932, -0.00549803, -0.18],
+                 [0.99998051, -0.00295932, -0.00549803, -0.2],
                  [0.00297065, 0.99999348, 0.00205284, -0.054],
                  [0.0, 0.0, 0.0, 1.0]]
       dt_s: 0.015
     lidar0:
+      rate_hz: 10
       T_b_l:   # i2Nav-Robot lidar.at128.T_lidar_imu (LiDAR to IMU despite the name)
         matrix: [[0.99993817, -0.00770257, -0.00802099, 0.042],
                  [-0.0077132, -0.99996941, -0.00129509, -0.018],
                  [-0.00801077, 0.00135687, -0.99996699, -0.063],
                  [0.0, 0.0, 0.0, 1.0]]
       dt_s: -0.008
-    gnss0: { lever_arm: [0.0, -0.07, -0.365], dt_s: 0.0 }
+    gnss0: { rate_hz: 1, lever_arm: [0.0, -0.07, -0.365], dt_s: 0.0 }   # i2Nav-Robot adis16465.gnss_lever
   camera: { pixel_noise_px: 0.7, darkness: [[820.0, 835.0]] }
   lidar: { beams: 16, columns: 1024 }
-  gnss: { rate_hz: 1.0, phase_s: 0.37, outlier_rate: 0.01, outages: [[450.0, 480.0]] }
+  gnss: { phase_s: 0.37, outlier_rate: 0.01, outages: [[450.0, 480.0]] }
 estimator: { window: 20, lm_iterations: [4, 6], marginalize: true }
 policy: { plugin: chi2, confidence: 0.99, frame_reject_ratio: 0.5 }
 sensors:
   imu0:
     plugin: imu
     topic: /imu
-    rate_hz: 200          # also read by the sim source
+    rate_hz: 200
   cam0:
     plugin: camera
     topic: /cam0
-    rate_hz: 10           # also read by the sim source
+    rate_hz: 10
     intrinsics: { fx: 1064.8950, fy: 1065.2546, cx: 801.4049, cy: 624.6878, width: 1600, height: 1200,
-                  distortion: [-0.1516, 0.0942, 0.000169, -0.000142, -0.0229] }   # also read by the sim
-    T_b_c:
-      matrix: [[0.00549192, -0.00206914, 0.99998278, 0.09],
-               [0.99998051, -0.00295932, -0.00549803, -0.2],
-               [0.00297065, 0.99999348, 0.00205284, -0.054],
+                  distortion: [-0.1516, 0.0942, 0.000169, -0.000142, -0.0229] }
+    T_b_c:   # the truth + (2, -2, 2) cm, rotated by (0.5, -0.5, 0.5) deg (left, about b's axes)
+      matrix: [[-0.00329853, -0.01073122, 0.99993698, 0.11],
+               [0.99992603, -0.01174141, 0.00317248, -0.22],
+               [0.01170662, 0.99987348, 0.01076916, -0.034],
                [0.0, 0.0, 0.0, 1.0]]
-    dt: { init_s: 0.0, estimate: true }
+    dt: { init_s: 0.0, estimate: true }   # truth 0.015 s
   lidar0:
     plugin: lidar
     topic: /points
-    rate_hz: 10           # also read by the sim source
-    T_b_l:
-      matrix: [[0.99993817, -0.00770257, -0.00802099, 0.042],
-               [-0.0077132, -0.99996941, -0.00129509, -0.018],
-               [-0.00801077, 0.00135687, -0.99996699, -0.063],
+    rate_hz: 10
+    T_b_l:   # the truth + (-2, 2, 2) cm, rotated by (-0.5, 0.5, 0.5) deg (left, about b's axes)
+      matrix: [[0.99986002, 0.00107393, -0.01669698, 0.022],
+               [0.00090488, -0.99994829, -0.01012878, 0.002],
+               [-0.01670699, 0.01011225, -0.99980929, -0.043],
                [0.0, 0.0, 0.0, 1.0]]
-    dt: { init_s: 0.0, estimate: true }
+    dt: { init_s: 0.0, estimate: true }   # truth -0.008 s
   gnss0:
     plugin: gnss
     topic: /fix
-    rate_hz: 1            # also read by the sim source
-    lever_arm: [0.0, -0.07, -0.365]
+    rate_hz: 1
+    lever_arm: [0.02, -0.05, -0.345]   # the truth + (2, 2, 2) cm
+    estimate_lever_arm: true
     # The ENU origin of the estimate: the simulator's, so that the unaligned ATE means something
     # (a real robot would say `first_fix` or its site's surveyed point).
     origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }

@@ -97,7 +97,7 @@ std::optional<GeodeticPoint> readOrigin(const YAML::Node& params, const std::str
 
 ParamSchema GnssPlugin::parameters() const {
   return {
-      ParamSpec::real("rate_hz", "nominal fix rate (the simulator reads it; informational here)")
+      ParamSpec::real("rate_hz", "nominal fix rate (informational)")
           .withDefault("1.0")
           .greaterThan(0.0)
           .range(0.0, 1000.0)

@@ -48,17 +48,33 @@ ParamSchema SimSource::parameters() const {
                      {ParamSpec::real("lat_deg", "latitude").withDefault(num(origin.lat_deg)).range(-90, 90).unit("deg"),
                       ParamSpec::real("lon_deg", "longitude").withDefault(num(origin.lon_deg)).range(-180, 180).unit("deg"),
                       ParamSpec::real("h_m", "ellipsoidal height").withDefault(num(origin.h_m)).unit("m")}),
-      ParamSpec::dict("truth", "the true calibration of each sensor (by sensor name)",
-                      ParamSpec::map("sensor", "true calibration",
-                                     {ParamSpec::any("T_b_c", "camera to body: {p, q: [x,y,z,w]} or {matrix}"),
-                                      ParamSpec::any("T_b_l", "LiDAR to body: {p, q: [x,y,z,w]} or {matrix}"),
-                                      ParamSpec::real("dt_s", "time offset, t_true = t_stamp + dt_s").unit("s"),
-                                      ParamSpec::vector("lever_arm", 3, "GNSS antenna in b").unit("m")}))
+      ParamSpec::dict(
+          "truth",
+          "the truth of each sensor (by sensor name): what is simulated, never the estimator's "
+          "sensors.<name> guesses; a key a sensor of that kind has not is an error",
+          ParamSpec::map("sensor", "true calibration, rate and intrinsics",
+                         {ParamSpec::real("rate_hz", "every kind: rate (defaults: imu " + num(imu.rate_hz) + ", camera " +
+                                                         num(cam.rate_hz) + ", lidar " + num(lidar.rate_hz) + ", gnss " +
+                                                         num(gnss.rate_hz) + ")")
+                              .greaterThan(0)
+                              .unit("Hz"),
+                          ParamSpec::map("intrinsics", "camera: pinhole + radial-tangential (default the i2Nav-Robot left camera)",
+                                         {ParamSpec::real("fx", "").greaterThan(0).required().unit("px"),
+                                          ParamSpec::real("fy", "").greaterThan(0).required().unit("px"),
+                                          ParamSpec::real("cx", "").required().unit("px"),
+                                          ParamSpec::real("cy", "").required().unit("px"),
+                                          ParamSpec::integer("width", "").range(1, 100000).required().unit("px"),
+                                          ParamSpec::integer("height", "").range(1, 100000).required().unit("px"),
+                                          ParamSpec::vector("distortion", -1, "k1, k2, p1, p2[, k3]").required()})
+                              .nullable(),
+                          ParamSpec::any("T_b_c", "camera to body: {p, q: [x,y,z,w]} or {matrix}"),
+                          ParamSpec::any("T_b_l", "LiDAR to body: {p, q: [x,y,z,w]} or {matrix}"),
+                          ParamSpec::real("dt_s", "camera, lidar, gnss: time offset, t_true = t_stamp + dt_s").unit("s"),
+                          ParamSpec::vector("lever_arm", 3, "gnss: antenna in b").unit("m")}))
           .withDefault("{}"),
       ParamSpec::map(
-          "imu", "IMU model (ADIS16465 datasheet defaults)",
-          {ParamSpec::real("rate_hz", "sample rate").withDefault(num(imu.rate_hz)).greaterThan(0).unit("Hz"),
-           ParamSpec::real("gyro_noise_density", "").withDefault(num(imu.gyro_noise_density)).range(0, 1).unit("rad/s/sqrt(Hz)"),
+          "imu", "IMU model (ADIS16465 datasheet defaults; rate: source.truth.<name>)",
+          {ParamSpec::real("gyro_noise_density", "").withDefault(num(imu.gyro_noise_density)).range(0, 1).unit("rad/s/sqrt(Hz)"),
            ParamSpec::real("accel_noise_density", "").withDefault(num(imu.accel_noise_density)).range(0, 10).unit("m/s^2/sqrt(Hz)"),
            ParamSpec::real("gyro_bias_rw", "").withDefault(num(imu.gyro_bias_rw)).range(0, 1).unit("rad/s^2/sqrt(Hz)"),
            ParamSpec::real("accel_bias_rw", "").withDefault(num(imu.accel_bias_rw)).range(0, 1).unit("m/s^3/sqrt(Hz)"),
@@ -66,9 +82,8 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::real("accel_bias_sigma", "turn-on bias σ").withDefault(num(imu.accel_bias_sigma)).range(0, 10).unit("m/s^2"),
            intervals("loss", "no IMU samples")}),
       ParamSpec::map(
-          "camera", "camera and tracker model (intrinsics and rate_hz come from the sensor's node when given)",
-          {ParamSpec::real("rate_hz", "frame rate").withDefault(num(cam.rate_hz)).greaterThan(0).unit("Hz"),
-           ParamSpec::real("pixel_noise_px", "σ per axis").withDefault(num(cam.pixel_noise_px)).range(0, 100).unit("px"),
+          "camera", "camera and tracker model (rate, intrinsics: source.truth.<name>)",
+          {ParamSpec::real("pixel_noise_px", "σ per axis").withDefault(num(cam.pixel_noise_px)).range(0, 100).unit("px"),
            ParamSpec::real("min_range_m", "").withDefault(num(cam.min_range_m)).range(0, 1e3).unit("m"),
            ParamSpec::real("max_range_m", "").withDefault(num(cam.max_range_m)).greaterThan(0).unit("m"),
            ParamSpec::integer("max_features", "features a frame at most").withDefault(std::to_string(cam.max_features)).range(1, 100000),
@@ -76,9 +91,8 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::real("min_distance_px", "between detections").withDefault(num(cam.min_distance_px)).range(0, 1e4).unit("px"),
            intervals("darkness", "frames without features"), intervals("loss", "no frames")}),
       ParamSpec::map(
-          "lidar", "spinning LiDAR model",
-          {ParamSpec::real("rate_hz", "sweep rate").withDefault(num(lidar.rate_hz)).greaterThan(0).unit("Hz"),
-           ParamSpec::integer("beams", "rings").withDefault(std::to_string(lidar.beams)).range(1, 256),
+          "lidar", "spinning LiDAR model (rate: source.truth.<name>)",
+          {ParamSpec::integer("beams", "rings").withDefault(std::to_string(lidar.beams)).range(1, 256),
            ParamSpec::integer("columns", "firings a revolution").withDefault(std::to_string(lidar.columns)).range(1, 65536),
            ParamSpec::real("fov_up_deg", "").withDefault(num(lidar.fov_up_deg)).range(-90, 90).unit("deg"),
            ParamSpec::real("fov_down_deg", "").withDefault(num(lidar.fov_down_deg)).range(-90, 90).unit("deg"),
@@ -87,9 +101,8 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::real("range_noise_m", "σ").withDefault(num(lidar.range_noise_m)).range(0, 10).unit("m"),
            intervals("loss", "no sweeps")}),
       ParamSpec::map(
-          "gnss", "GNSS receiver model",
-          {ParamSpec::real("rate_hz", "fix rate").withDefault(num(gnss.rate_hz)).range(0.01, 10).unit("Hz"),
-           ParamSpec::real("phase_s", "fix time after each whole period").withDefault(num(gnss.phase_s)).range(0, 100).unit("s"),
+          "gnss", "GNSS receiver model (rate: source.truth.<name>)",
+          {ParamSpec::real("phase_s", "fix time after each whole period").withDefault(num(gnss.phase_s)).range(0, 100).unit("s"),
            ParamSpec::real("sigma_en_m", "σ east, north").withDefault(num(gnss.sigma_en_m)).greaterThan(0).unit("m"),
            ParamSpec::real("sigma_u_m", "σ up").withDefault(num(gnss.sigma_u_m)).greaterThan(0).unit("m"),
            ParamSpec::real("outlier_rate", "share of multipath outliers").withDefault(num(gnss.outlier_rate)).range(0, 1),

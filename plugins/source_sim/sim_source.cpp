@@ -1,5 +1,6 @@
 #include "sim_source.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,24 @@ YAML::Node child(const YAML::Node& node, const std::string& key) {
 std::string resolvePath(const std::string& dir, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute() || dir.empty()) return path;
   return (std::filesystem::path(dir) / path).string();
+}
+
+// The keys source.truth.<name> may hold for a sensor of each kind: a camera's T_b_c on a LiDAR
+// would be ignored silently, so it is an error.
+void checkTruthKeys(const YAML::Node& truth, const std::string& kind, const std::string& path) {
+  if (!truth || !truth.IsMap()) return;
+  const std::vector<std::string> allowed =
+      kind == "imu"      ? std::vector<std::string>{"rate_hz"}
+      : kind == "camera" ? std::vector<std::string>{"rate_hz", "intrinsics", "T_b_c", "dt_s"}
+      : kind == "lidar"  ? std::vector<std::string>{"rate_hz", "T_b_l", "dt_s"}
+                         : std::vector<std::string>{"rate_hz", "lever_arm", "dt_s"};
+  for (YAML::const_iterator it = truth.begin(); it != truth.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw ConfigError(path + "." + key, "a key of a " + kind + " sensor's truth (" + list + ")");
+  }
 }
 
 std::string readFile(const std::string& path) {
@@ -101,14 +120,14 @@ void SimSource::open(const SourceContext& context) {
   for (const auto& s : context.sensors) {
     const YAML::Node t = child(truth, s.name);
     const std::string tpath = "source.truth." + s.name;
-    const YAML::Node& cfg = s.config;
+    checkTruthKeys(t, s.plugin, tpath);
     Stream stream;
     stream.sensor = s.name;
     if (s.plugin == "imu") {
       const YAML::Node m = child(params_, "imu");
       ImuSetup x;
       x.name = s.name;
-      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.imu"), "sensors." + s.name);
+      x.rate_hz = readOr<double>(t, "rate_hz", x.rate_hz, tpath);
       x.gyro_noise_density = readOr<double>(m, "gyro_noise_density", x.gyro_noise_density, "source.imu");
       x.accel_noise_density = readOr<double>(m, "accel_noise_density", x.accel_noise_density, "source.imu");
       x.gyro_bias_rw = readOr<double>(m, "gyro_bias_rw", x.gyro_bias_rw, "source.imu");
@@ -123,25 +142,25 @@ void SimSource::open(const SourceContext& context) {
       const YAML::Node m = child(params_, "camera");
       CameraSetup x;
       x.name = s.name;
-      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.camera"), "sensors." + s.name);
-      // Intrinsics as the estimator is told them, when the sensor's node has them.
-      const YAML::Node in = child(cfg, "intrinsics");
-      if (in && in.IsMap()) {
-        const std::string ip = "sensors." + s.name + ".intrinsics";
+      x.rate_hz = readOr<double>(t, "rate_hz", x.rate_hz, tpath);
+      const YAML::Node in = child(t, "intrinsics");
+      if (in) {
+        const std::string ip = tpath + ".intrinsics";
         x.fx = readOr<double>(in, "fx", x.fx, ip);
         x.fy = readOr<double>(in, "fy", x.fy, ip);
         x.cx = readOr<double>(in, "cx", x.cx, ip);
         x.cy = readOr<double>(in, "cy", x.cy, ip);
         x.width = readOr<int>(in, "width", x.width, ip);
         x.height = readOr<int>(in, "height", x.height, ip);
-        const auto d = readOr<std::vector<double>>(in, "distortion", {}, ip);
-        if (d.size() >= 4) {
-          x.k1 = d[0];
-          x.k2 = d[1];
-          x.p1 = d[2];
-          x.p2 = d[3];
-          x.k3 = d.size() >= 5 ? d[4] : 0.0;
+        const auto d = readOr<std::vector<double>>(in, "distortion", {x.k1, x.k2, x.p1, x.p2, x.k3}, ip);
+        if (d.size() != 4 && d.size() != 5) {
+          throw ConfigError(ip + ".distortion", "radial-tangential k1, k2, p1, p2[, k3] (4 or 5 numbers)");
         }
+        x.k1 = d[0];
+        x.k2 = d[1];
+        x.p1 = d[2];
+        x.p2 = d[3];
+        x.k3 = d.size() == 5 ? d[4] : 0.0;
       }
       x.pixel_noise_px = readOr<double>(m, "pixel_noise_px", x.pixel_noise_px, "source.camera");
       x.min_range_m = readOr<double>(m, "min_range_m", x.min_range_m, "source.camera");
@@ -161,7 +180,7 @@ void SimSource::open(const SourceContext& context) {
       const YAML::Node m = child(params_, "lidar");
       LidarSetup x;
       x.name = s.name;
-      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.lidar"), "sensors." + s.name);
+      x.rate_hz = readOr<double>(t, "rate_hz", x.rate_hz, tpath);
       x.beams = readOr<int>(m, "beams", x.beams, "source.lidar");
       x.columns = readOr<int>(m, "columns", x.columns, "source.lidar");
       x.fov_up_deg = readOr<double>(m, "fov_up_deg", x.fov_up_deg, "source.lidar");
@@ -179,7 +198,7 @@ void SimSource::open(const SourceContext& context) {
       const YAML::Node m = child(params_, "gnss");
       GnssSetup x;
       x.name = s.name;
-      x.rate_hz = readOr<double>(cfg, "rate_hz", readOr<double>(m, "rate_hz", x.rate_hz, "source.gnss"), "sensors." + s.name);
+      x.rate_hz = readOr<double>(t, "rate_hz", x.rate_hz, tpath);
       x.phase_s = readOr<double>(m, "phase_s", x.phase_s, "source.gnss");
       x.sigma_en_m = readOr<double>(m, "sigma_en_m", x.sigma_en_m, "source.gnss");
       x.sigma_u_m = readOr<double>(m, "sigma_u_m", x.sigma_u_m, "source.gnss");

@@ -18,8 +18,11 @@ namespace vilog::sim {
 /// demand, merged in non-decreasing stamp order, ties broken by the order of context.sensors.
 /// Every stream draws from its own random stream (seed, sensor name); the trajectory and the
 /// world from their own ("trajectory", "world"), so adding or removing a sensor changes no other
-/// data. Stamps are on each sensor's clock: t_stamp = t_true − dt. Ground truth: the IMU pose
-/// T_w_b in the ENU frame of source.origin at 100 Hz on the IMU clock.
+/// data. Stamps are on each sensor's clock: t_stamp = t_true − dt. What a sensor is (its rate,
+/// a camera's intrinsics, extrinsics, time offset, lever arm) comes from source.truth.<name>
+/// and the kind's model (source.imu, camera, lidar, gnss), never from the sensor's own node in
+/// `sensors:`: that is the estimator's guess. Ground truth: the IMU pose T_w_b in the ENU frame
+/// of source.origin at 100 Hz on the IMU clock.
 class SimSource : public SourcePlugin {
  public:
   SimSource();

@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -105,6 +107,39 @@ TEST(VilogProgram, SimWritesADataSetAndExits0) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "data" / "dataset.yaml"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "data" / "imu0.csv"));
+}
+
+// `vilog sim` validates the whole config as `run` does: a typo in a sensor's node is caught by
+// that sensor's plugin even though the simulator never reads the node.
+TEST(VilogProgram, SimOnATypoUnderSensorsExits2NamingTheKey) {
+  for (const auto& [node, key] : std::vector<std::pair<std::string, std::string>>{
+           {"gnss0: {plugin: gnss, lever_armm: [0, 0, 0]}", "sensors.gnss0.lever_armm"},
+           {"imu0: {plugin: imu, rate_hzz: 200}", "sensors.imu0.rate_hzz"}}) {
+    ScratchDir dir("cli_sim_typo");
+    const std::string config = dir.write(
+        "sim.yaml", "source: {plugin: sim, duration_s: 3}\nsensors:\n  " + node + "\n");
+    const Result r = runVilog("sim " + config + " --out " + (dir.path() / "d").string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+    EXPECT_NE(r.output.find("sim.yaml:3"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "d" / "dataset.yaml"));
+  }
+}
+
+// A sensor whose estimator plugin is not built (the camera today) is still simulated; its node
+// cannot be checked, and a warning says so.
+TEST(VilogProgram, SimWarnsThatANodeWithoutABuiltPluginIsNotValidated) {
+  ScratchDir dir("cli_sim_unbuilt");
+  const std::string config = dir.write(
+      "sim.yaml",
+      "source: {plugin: sim, duration_s: 2}\nsensors:\n  imu0: {plugin: imu}\n"
+      "  cam0: {plugin: camera, whatever_the_camera_plugin_will_take: 1}\n");
+  const Result r = runVilog("sim " + config + " --out " + (dir.path() / "d").string());
+  if (r.output.find("sensors.cam0: no plugin 'camera' is built") == std::string::npos) {
+    GTEST_SKIP() << "a camera plugin is built: its node is validated now\n" << r.output;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "d" / "cam0.features.bin")) << r.output;
 }
 
 TEST(VilogProgram, BadCommandLineExits2) {

@@ -209,7 +209,7 @@ TEST(SimGnss, FixAtTruthMinusLeverArmLiesOnTrajectory) {
 }
 
 TEST(SimGnss, MultipathOutlierShareIsAboutOnePercent) {
-  auto source = makeSource("{scenario: urban, duration_s: 1200, gnss: {rate_hz: 10, outages: [[100, 130]]}}",
+  auto source = makeSource("{scenario: urban, duration_s: 1200, truth: {gnss0: {rate_hz: 10}}, gnss: {outages: [[100, 130]]}}",
                            {{"gnss0", "gnss"}});
   const auto all = drain(*source);
   auto* gen = dynamic_cast<GnssGenerator*>(source->generator(0));
@@ -268,6 +268,53 @@ TEST(SimSource, RejectsSensorItCannotSimulate) {
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.keyPath(), "sensors.radar0.plugin");
+  }
+}
+
+// What a sensor is comes from source.truth.<name>, never from the sensor's node (the
+// estimator's guess): a node that says 50 Hz and other intrinsics changes nothing.
+TEST(SimSource, TruthNotTheSensorNodeSetsRatesAndIntrinsics) {
+  SimSource source;
+  source.configure(YAML::Load("{scenario: urban, duration_s: 2, truth: {imu0: {rate_hz: 100}, "
+                              "cam0: {rate_hz: 5, intrinsics: {fx: 500, fy: 500, cx: 320, cy: 240, "
+                              "width: 640, height: 480, distortion: [0, 0, 0, 0]}}}}"),
+                   PluginContext{"source", "source", "", nullptr});
+  SourceContext context;
+  context.sensors.push_back(SensorRequest{"imu0", "imu", "", YAML::Load("{rate_hz: 50}")});
+  context.sensors.push_back(SensorRequest{
+      "cam0", "camera", "", YAML::Load("{rate_hz: 50, intrinsics: {width: 1600, height: 1200}}")});
+  source.open(context);
+  std::map<std::string, int> count;
+  Measurement m;
+  while (source.next(m)) {
+    ++count[m.sensor];
+    if (m.sensor == "cam0") {
+      EXPECT_EQ(std::get<FeatureFrame>(m.data).width, 640);
+      EXPECT_EQ(std::get<FeatureFrame>(m.data).height, 480);
+    }
+  }
+  EXPECT_EQ(count["imu0"], 201);
+  EXPECT_EQ(count["cam0"], 11);
+}
+
+TEST(SimSource, TruthKeyOfAnotherKindOfSensorIsAnError) {
+  for (const auto& [truth, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{lidar0: {T_b_c: {p: [0, 0, 0]}}}", "source.truth.lidar0.T_b_c"},
+           {"{imu0: {dt_s: 0.01}}", "source.truth.imu0.dt_s"},
+           {"{gnss0: {intrinsics: {fx: 1}}}", "source.truth.gnss0.intrinsics"}}) {
+    SimSource source;
+    source.configure(YAML::Load("{duration_s: 2, truth: " + truth + "}"),
+                     PluginContext{"source", "source", "", nullptr});
+    SourceContext context;
+    for (const char* name : {"imu0", "lidar0", "gnss0"}) {
+      context.sensors.push_back(SensorRequest{name, std::string(name).substr(0, std::string(name).size() - 1), "", YAML::Node()});
+    }
+    try {
+      source.open(context);
+      ADD_FAILURE() << "expected a ConfigError for " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.keyPath(), key);
+    }
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include <spdlog/spdlog.h>
+
 #include "config/config_loader.h"
 #include "config/key_path.h"
 #include "config/set_override.h"
@@ -100,6 +102,16 @@ std::shared_ptr<ElasticPolicy> assembleChain(RunAssembly& run, const PluginNode&
   return std::make_shared<ChainPolicy>(std::move(built));
 }
 
+// For the source-only scope: whether the plugin a node names is built; when it is not, a
+// warning says that its node goes unchecked (the source can still simulate the sensor).
+bool isBuilt(const RunAssembly& run, const PluginNode& node) {
+  if (run.host->find(node.plugin) != nullptr) return true;
+  spdlog::warn("{}: no plugin '{}' is built, so this node is not validated (the data are written "
+               "all the same)",
+               node.path, node.plugin);
+  return false;
+}
+
 }  // namespace
 
 RunAssembly assembleRun(const std::string& config_path,
@@ -121,24 +133,25 @@ RunAssembly assembleRun(const std::string& config_path,
   run.source = createNamed<SourcePlugin>(run, nodes.source);
   configureNamed(run, *run.source, nodes.source, run.effective, "source");
 
-  if (scope == AssemblyScope::kEverything) {
-    if (nodes.policy.plugin == kChainPolicyName) {
-      run.policy = assembleChain(run, nodes.policy);
-    } else {
-      run.policy = createNamed<ElasticPolicy>(run, nodes.policy);
-      configureNamed(run, *run.policy, nodes.policy, run.effective, "policy");
-    }
+  // The whole config is checked in either scope; `vilog sim` (kSourceOnly) checks a plugin
+  // node only when its plugin is built, and says so when it is not.
+  const bool everything = scope == AssemblyScope::kEverything;
+  if (nodes.policy.plugin == kChainPolicyName) {
+    run.policy = assembleChain(run, nodes.policy);
+  } else if (everything || isBuilt(run, nodes.policy)) {
+    run.policy = createNamed<ElasticPolicy>(run, nodes.policy);
+    configureNamed(run, *run.policy, nodes.policy, run.effective, "policy");
   }
 
   YAML::Node sensors_node = run.effective["sensors"];
   for (const PluginNode& node : nodes.sensors) {
     SensorInstance instance{node, nullptr};
-    if (scope == AssemblyScope::kEverything) {
+    if (everything || isBuilt(run, node)) {
       instance.plugin = createNamed<SensorPlugin>(run, node);
       configureNamed(run, *instance.plugin, node, sensors_node, node.instance);
     }
-    // The source sees the sensor's node as the config gives it (validated by the sensor's own
-    // plugin when that is loaded).
+    // The source sees the sensor's node as the estimator is told it (with the plugin's
+    // defaults when the plugin is built); a source holds its own truth.
     YAML::Node config = sensors_node[node.instance];
     run.source_context.sensors.push_back(
         SensorRequest{node.instance, node.plugin, node.topic, YAML::Clone(config)});

@@ -21,8 +21,11 @@ struct SensorInstance {
   std::shared_ptr<SensorPlugin> plugin;
 };
 
-/// What the assembly loads: the source alone (`vilog sim`: the sensors are only named to the
-/// source, their plugins need not exist), or everything (`vilog run`).
+/// What the assembly needs: everything (`vilog run`), or the source alone (`vilog sim`). Both
+/// validate the whole config — the kernel's keys, the source's, the policy's and each sensor's
+/// against its plugin's schema — but in the source-only scope a plugin that is not built (a
+/// sensor the simulator can generate before its estimator plugin exists) is not an error: its
+/// node goes unchecked with a warning, and its SensorInstance has no plugin.
 enum class AssemblyScope { kSourceOnly, kEverything };
 
 /// Everything a run is made of, validated and configured, before any data is read.
