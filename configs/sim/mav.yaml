@@ -9,6 +9,7 @@ source:
   scenario: mav
   duration_s: 150
   seed: 1
+  start_heading_deg: 37   # not 0: the estimator has to find the heading (world and flight turn about the start)
   origin: { lat_deg: 1.3430, lon_deg: 103.6800, h_m: 15.0 }
   # The truth (all the simulator reads of each sensor); `sensors:` is the estimator's guess,
   # off as a hand-measured calibration would be (as in urban.yaml).

@@ -7,7 +7,7 @@ include: mav.yaml
 # better (mav 150 s: 801 windows -> 153, ATE 0.037 -> 0.022 m).
 estimator: { keyframe: { max_interval_s: 1.0, min_translation_m: 100.0, min_rotation_deg: 90.0 } }
 # The lever arm is told true and held here, as in urban_ig.yaml: with the suite's guess (2 cm off,
-# estimated) mav 150 s gave ATE 0.047 m against 0.022 m, at 29x real time (2026-12-17).
+# estimated) mav 150 s gave ATE 0.047 m against 0.022 m, at 29x real time (2026-12-17, heading 0).
 sensors:
   cam0: null
   lidar0: null

@@ -13,6 +13,7 @@ source:
   duration_s: 1200
   seed: 1
   speed_scale: 1.0
+  start_heading_deg: 37   # not 0: the estimator has to find the heading (world and route turn about the start)
   origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }
   # The truth the estimator has to find, and all the simulator reads of each sensor (rate,
   # intrinsics, calibration): `sensors:` below is only the estimator's guess, and differs from

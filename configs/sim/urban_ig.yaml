@@ -13,7 +13,8 @@ estimator: { keyframe: { max_interval_s: 1.0, min_translation_m: 100.0, min_rota
 # estimate_lever_arm: true) urban 1200 s seeds 1-3 gave ATE 0.063/0.053/0.050 m (against
 # 0.029/0.033/0.035 m), the estimate moved away from the truth (seed 1: [-0.022, -0.120, -0.336]
 # from [0.02, -0.05, -0.345]; truth [0, -0.07, -0.365]) and the backend took 15-25x longer
-# (median 31-47 ms a window; realtime 20-30x). Held at the 2 cm guess: ATE 0.040 m (2026-12-17).
+# (median 31-47 ms a window; realtime 20-30x). Held at the 2 cm guess: ATE 0.040 m (2026-12-17,
+# start heading 0).
 sensors:
   cam0: null
   lidar0: null

@@ -105,9 +105,15 @@ RayCaster::RayCaster(const World& world, double cell_size) : world_(world), cell
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) cells[static_cast<size_t>(j) * nx_ + i].push_back(item);
   };
+  box_turns_.reserve(world.boxes.size());
   for (std::uint32_t i = 0; i < world.boxes.size(); ++i) {
     const Box& x = world.boxes[i];
-    add(x.lo.x(), x.lo.y(), x.hi.x(), x.hi.y(), encode(kTypeBox, i));
+    const Eigen::Vector2d c = 0.5 * (x.lo + x.hi).head<2>(), h = 0.5 * (x.hi - x.lo).head<2>();
+    const double cs = std::cos(x.yaw), sn = std::sin(x.yaw);
+    box_turns_.push_back(BoxTurn{c, cs, sn});
+    const double ex = std::fabs(cs) * h.x() + std::fabs(sn) * h.y();
+    const double ey = std::fabs(sn) * h.x() + std::fabs(cs) * h.y();
+    add(c.x() - ex, c.y() - ey, c.x() + ex, c.y() + ey, encode(kTypeBox, i));
   }
   for (std::uint32_t i = 0; i < world.cylinders.size(); ++i) {
     const Cylinder& c = world.cylinders[i];
@@ -129,13 +135,32 @@ void RayCaster::testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eig
   double t;
   Eigen::Vector3d n;
   switch (type) {
-    case kTypeBox:
-      if (hitBox(world_.boxes[index], o, inv_d, best.t, t, n) && t < best.t) {
+    case kTypeBox: {
+      const Box& box = world_.boxes[index];
+      if (box.yaw == 0.0) {
+        if (hitBox(box, o, inv_d, best.t, t, n) && t < best.t) {
+          best.t = t;
+          best.kind = SurfaceKind::kBuilding;
+          best.normal = n;
+        }
+        break;
+      }
+      // A turned box: the slab test on the ray in the box's own frame (a rotation about the
+      // vertical through its centre keeps distances, so t is the same).
+      const BoxTurn& r = box_turns_[index];
+      const double ox = o.x() - r.centre.x(), oy = o.y() - r.centre.y();
+      const Eigen::Vector3d o_box(r.centre.x() + r.cos_yaw * ox + r.sin_yaw * oy,
+                                  r.centre.y() - r.sin_yaw * ox + r.cos_yaw * oy, o.z());
+      const Eigen::Vector3d d_box(r.cos_yaw * d.x() + r.sin_yaw * d.y(),
+                                  -r.sin_yaw * d.x() + r.cos_yaw * d.y(), d.z());
+      if (hitBox(box, o_box, d_box.cwiseInverse(), best.t, t, n) && t < best.t) {
         best.t = t;
         best.kind = SurfaceKind::kBuilding;
-        best.normal = n;
+        best.normal = Eigen::Vector3d(r.cos_yaw * n.x() - r.sin_yaw * n.y(),
+                                      r.sin_yaw * n.x() + r.cos_yaw * n.y(), n.z());
       }
       break;
+    }
     case kTypeCylinder:
       if (hitCylinder(world_.cylinders[index], o, d, best.t, t, n) && t < best.t) {
         best.t = t;

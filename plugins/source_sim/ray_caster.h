@@ -35,7 +35,14 @@ class RayCaster {
   void testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                 const Eigen::Vector3d& inv_d, RayHit& best) const;
 
+  // A box's turn (Box::yaw) about its centre, its cosine and sine computed once.
+  struct BoxTurn {
+    Eigen::Vector2d centre;
+    double cos_yaw, sin_yaw;
+  };
+
   const World& world_;
+  std::vector<BoxTurn> box_turns_;  // by box index
   double cell_;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
   int nx_ = 0, ny_ = 0;

@@ -6,6 +6,10 @@
 
 namespace vilog::sim {
 
+/// The heading of the urban and mav scenarios at their start, from east towards north (deg):
+/// not 0, which a static initialiser might assume.
+inline constexpr double kDefaultStartHeadingDeg = 37.0;
+
 /// A generated scenario: the true motion of the body and the static scene around it. Times are
 /// seconds since the start of the scenario (true time); duration_s is how long data is generated.
 struct Scenario {

@@ -44,6 +44,12 @@ ParamSchema SimSource::parameters() const {
           .withDefault("\"\""),
       ParamSpec::real("start_time_s", "stamp of the scenario start (IMU clock)").withDefault("1700000000").unit("s"),
       ParamSpec::boolean("noise", "false turns off every noise, bias and outlier (for tests)").withDefault("true"),
+      ParamSpec::real("start_heading_deg",
+                      "urban, mav: the body's forward axis at the start, from east towards north; world and "
+                      "trajectory turn together about the start position (file: the recorded heading)")
+          .withDefault(num(kDefaultStartHeadingDeg))
+          .range(-360, 360)
+          .unit("deg"),
       ParamSpec::map("origin", "geodetic origin of the ENU world frame",
                      {ParamSpec::real("lat_deg", "latitude").withDefault(num(origin.lat_deg)).range(-90, 90).unit("deg"),
                       ParamSpec::real("lon_deg", "longitude").withDefault(num(origin.lon_deg)).range(-180, 180).unit("deg"),

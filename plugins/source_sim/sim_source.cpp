@@ -48,6 +48,19 @@ void checkTruthKeys(const YAML::Node& truth, const std::string& kind, const std:
   }
 }
 
+// Turns the scenario's world and trajectory together about the vertical through the start
+// position so that the body's forward (x) axis points `heading` (rad from east towards north)
+// at the start. The start keeps its position, so its geodetic position and source.origin stay.
+void turnToStartHeading(Scenario& scenario, double heading) {
+  const Pose start = scenario.trajectory.poseAt(scenario.trajectory.startTime());
+  const Eigen::Vector3d forward = start.q * Eigen::Vector3d::UnitX();
+  const double angle = std::remainder(heading - std::atan2(forward.y(), forward.x()), 2.0 * M_PI);
+  if (angle == 0.0) return;
+  const Eigen::Vector2d pivot = start.p.head<2>();
+  scenario.trajectory = scenario.trajectory.rotatedAbout(pivot, angle);
+  scenario.world.rotateAbout(pivot, angle);
+}
+
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
@@ -100,6 +113,9 @@ void SimSource::buildScenario(const std::string& config_dir) {
     scenario_ = std::make_unique<Scenario>(
         makeFileScenario(resolvePath(config_dir, readOr<std::string>(params_, "trajectory_file", "", path)),
                          readOr<std::string>(params_, "trajectory_format", "tum", path), duration_s_, seed_));
+  }
+  if (scenario_name_ != "file") {
+    turnToStartHeading(*scenario_, readOr<double>(params_, "start_heading_deg", kDefaultStartHeadingDeg, path) * M_PI / 180.0);
   }
   caster_ = std::make_unique<RayCaster>(scenario_->world);
 }

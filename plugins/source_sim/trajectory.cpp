@@ -87,4 +87,16 @@ Pose Trajectory::poseAt(double t) const {
   return Pose(x.head<3>(), Eigen::Quaterniond(R).normalized());
 }
 
+Trajectory Trajectory::rotatedAbout(const Eigen::Vector2d& pivot, double angle) const {
+  Trajectory out = *this;
+  const Eigen::Rotation2Dd R(angle);
+  for (Vector6d& c : out.ctrl_) {
+    const Eigen::Vector2d xy = pivot + R * (c.head<2>() - pivot);
+    c[0] = xy.x();
+    c[1] = xy.y();
+    c[3] += angle;
+  }
+  return out;
+}
+
 }  // namespace vilog::sim

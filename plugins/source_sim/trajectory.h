@@ -51,6 +51,13 @@ class Trajectory {
   /// The pose only (cheaper: no derivatives).
   Pose poseAt(double t) const;
 
+  /// The same motion turned by `angle` (rad, counter-clockwise seen from above) about the
+  /// vertical line through `pivot` (x, y in w): the control points' positions rotate and their
+  /// yaw grows by `angle`. Exact, since the spline is affine in its control points and
+  /// Rz(angle)·Rz(yaw)·Ry·Rx = Rz(yaw + angle)·Ry·Rx: every pose turns, ω_b and the specific
+  /// force stay what they were.
+  Trajectory rotatedAbout(const Eigen::Vector2d& pivot, double angle) const;
+
  private:
   void basis(double t, int& i, double& s) const;
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 namespace vilog::sim {
 
 Eigen::Vector4d World::boundsXY() const {
@@ -15,7 +17,16 @@ Eigen::Vector4d World::boundsXY() const {
     b[2] = std::max(b[2], x1);
     b[3] = std::max(b[3], y1);
   };
-  for (const auto& x : boxes) grow(x.lo.x(), x.lo.y(), x.hi.x(), x.hi.y());
+  for (const auto& x : boxes) {
+    if (x.yaw == 0.0) {
+      grow(x.lo.x(), x.lo.y(), x.hi.x(), x.hi.y());
+      continue;
+    }
+    const Eigen::Vector2d c = 0.5 * (x.lo + x.hi).head<2>(), h = 0.5 * (x.hi - x.lo).head<2>();
+    const double ex = std::fabs(std::cos(x.yaw)) * h.x() + std::fabs(std::sin(x.yaw)) * h.y();
+    const double ey = std::fabs(std::sin(x.yaw)) * h.x() + std::fabs(std::cos(x.yaw)) * h.y();
+    grow(c.x() - ex, c.y() - ey, c.x() + ex, c.y() + ey);
+  }
   for (const auto& c : cylinders) grow(c.cx - c.r, c.cy - c.r, c.cx + c.r, c.cy + c.r);
   for (const auto& s : spheres) grow(s.c.x() - s.r, s.c.y() - s.r, s.c.x() + s.r, s.c.y() + s.r);
   for (const auto& l : landmarks) grow(l.p_w.x(), l.p_w.y(), l.p_w.x(), l.p_w.y());
@@ -29,6 +40,27 @@ double World::topZ() const {
   for (const auto& c : cylinders) z = std::max(z, c.z1);
   for (const auto& s : spheres) z = std::max(z, s.c.z() + s.r);
   return z;
+}
+
+void World::rotateAbout(const Eigen::Vector2d& pivot, double angle) {
+  const Eigen::Rotation2Dd R(angle);
+  auto turn = [&](double& x, double& y) {
+    const Eigen::Vector2d v = pivot + R * (Eigen::Vector2d(x, y) - pivot);
+    x = v.x();
+    y = v.y();
+  };
+  for (auto& b : boxes) {
+    const Eigen::Vector2d c = 0.5 * (b.lo + b.hi).head<2>();
+    Eigen::Vector2d c_new = c;
+    turn(c_new.x(), c_new.y());
+    b.lo.head<2>() += c_new - c;
+    b.hi.head<2>() += c_new - c;
+    b.yaw += angle;
+  }
+  for (auto& c : cylinders) turn(c.cx, c.cy);
+  for (auto& s : spheres) turn(s.c.x(), s.c.y());
+  for (auto& l : landmarks) turn(l.p_w.x(), l.p_w.y());
+  finalize(cell_);
 }
 
 void World::finalize(double cell_size) {
@@ -70,11 +102,15 @@ void World::landmarksNear(const Eigen::Vector3d& centre, double radius,
 double World::distanceToSurface(const Eigen::Vector3d& p) const {
   double best = std::fabs(p.z() - ground_z);
   for (const auto& b : boxes) {
-    const Eigen::Vector3d out = (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0);
+    // p in the box's own (unturned) frame.
+    const Eigen::Vector3d c = 0.5 * (b.lo + b.hi);
+    Eigen::Vector3d q = p;
+    q.head<2>() = c.head<2>() + Eigen::Rotation2Dd(-b.yaw) * (p - c).head<2>();
+    const Eigen::Vector3d out = (b.lo - q).cwiseMax(q - b.hi).cwiseMax(0.0);
     double d = out.norm();
     if (d == 0.0) {
-      d = std::min({p.x() - b.lo.x(), b.hi.x() - p.x(), p.y() - b.lo.y(), b.hi.y() - p.y(),
-                    p.z() - b.lo.z(), b.hi.z() - p.z()});
+      d = std::min({q.x() - b.lo.x(), b.hi.x() - q.x(), q.y() - b.lo.y(), b.hi.y() - q.y(),
+                    q.z() - b.lo.z(), b.hi.z() - q.z()});
     }
     best = std::min(best, d);
   }

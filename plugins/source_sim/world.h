@@ -9,9 +9,11 @@ namespace vilog::sim {
 /// What a surface is, for LiDAR intensity and for the docs of a scene.
 enum class SurfaceKind : std::uint8_t { kNone = 0, kGround, kBuilding, kPole, kTrunk, kCrown };
 
-/// An axis-aligned box (a building): facades are its vertical faces.
+/// A box (a building): facades are its vertical faces. [lo, hi] are its extents before it is
+/// turned by `yaw` (rad) about the vertical line through its centre; yaw = 0 is axis-aligned.
 struct Box {
   Eigen::Vector3d lo, hi;
+  double yaw = 0.0;
 };
 
 /// A vertical cylinder (a pole or a tree trunk) from z0 to z1, with a top cap.
@@ -51,6 +53,11 @@ class World {
 
   /// The distance from p to the nearest surface of the world (brute force: for tests).
   double distanceToSurface(const Eigen::Vector3d& p) const;
+
+  /// Turns the whole scene by `angle` (rad, counter-clockwise seen from above) about the
+  /// vertical line through `pivot` (x, y): boxes, cylinders, spheres and landmarks (ids kept),
+  /// then rebuilds the landmark grid. A RayCaster must be built after this.
+  void rotateAbout(const Eigen::Vector2d& pivot, double angle);
 
   /// The xy bounds of everything but the ground (min x, min y, max x, max y) and the top height.
   Eigen::Vector4d boundsXY() const;

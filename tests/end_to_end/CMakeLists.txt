@@ -4,6 +4,11 @@ vilog_add_test(test_end_to_end SOURCES end_to_end_test.cpp LABELS "unit;end_to_e
 add_dependencies(test_end_to_end vilog_plugin_sim vilog_plugin_folder vilog_plugin_imu
                  vilog_plugin_gnss vilog_plugin_chi2 vilog_plugin_keep_all)
 
+# The IG estimator at start headings 0, 37, 180 and -100 deg (urban 300 s each).
+vilog_add_test(test_start_heading SOURCES start_heading_test.cpp LABELS "unit;end_to_end")
+add_dependencies(test_start_heading vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
+                 vilog_plugin_chi2)
+
 # The issue's accuracy goals on the full scenario: not part of the default suite.
 add_test(NAME long.urban_ig_1200s
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_goal.sh $<TARGET_FILE:vilog>

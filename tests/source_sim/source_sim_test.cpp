@@ -400,6 +400,71 @@ TEST(SimScenario, UrbanFollowsStreet00AndStartsStatic) {
   EXPECT_NEAR((R * Eigen::Vector3d::UnitZ()).z(), -1.0, 1e-3);
 }
 
+// start_heading_deg turns the world and the trajectory together about the start: what the
+// sensors see in their own frames (IMU, camera features, LiDAR points) does not change, the
+// ground truth turns about the start, which keeps its position.
+TEST(SimScenario, StartHeadingTurnsWorldAndTrajectoryTogether) {
+  for (const std::string scenario : {"urban", "mav"}) {
+    const double duration = scenario == "urban" ? 36.0 : 12.0;
+    const Sensors sensors{{"imu0", "imu"}, {"cam0", "camera"}, {"lidar0", "lidar"}};
+    auto make = [&](double heading) {
+      return makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(duration) +
+                            ", noise: false, lidar: {columns: 256}, start_heading_deg: " +
+                            std::to_string(heading) + "}",
+                        sensors);
+    };
+    auto level = make(0.0);
+    const auto reference = drain(*level);
+    for (const double heading : {37.0, 180.0, -100.0}) {
+      auto turned = make(heading);
+      const auto data = drain(*turned);
+      ASSERT_EQ(data.size(), reference.size()) << scenario << " " << heading;
+      const Pose start = turned->scenario().trajectory.poseAt(0.0);
+      const Eigen::Vector3d forward = start.q * Eigen::Vector3d::UnitX();
+      EXPECT_NEAR(std::remainder(std::atan2(forward.y(), forward.x()) - heading * M_PI / 180.0, 2 * M_PI), 0.0, 1e-12);
+      EXPECT_LT((start.p - level->scenario().trajectory.poseAt(0.0).p).norm(), 1e-12);
+      const Eigen::Matrix3d Rz = Eigen::AngleAxisd(heading * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      for (double t = 0.0; t < duration; t += 0.5) {
+        const Pose a = level->scenario().trajectory.poseAt(t), b = turned->scenario().trajectory.poseAt(t);
+        EXPECT_LT((b.p - start.p - Rz * (a.p - start.p)).norm(), 1e-9);
+        EXPECT_LT(Eigen::AngleAxisd(b.q.toRotationMatrix().transpose() * Rz * a.q.toRotationMatrix()).angle(), 1e-9);
+      }
+      double imu = 0.0, pixels = 0.0, points = 0.0;
+      std::size_t lidar_points = 0, moved_points = 0;
+      for (std::size_t i = 0; i < data.size(); ++i) {
+        ASSERT_EQ(data[i].sensor, reference[i].sensor);
+        ASSERT_EQ(stampOf(data[i].data), stampOf(reference[i].data));
+        if (const auto* x = std::get_if<ImuSample>(&data[i].data)) {
+          const auto& y = std::get<ImuSample>(reference[i].data);
+          imu = std::max({imu, (x->gyro_b - y.gyro_b).norm(), (x->accel_b - y.accel_b).norm()});
+        } else if (const auto* f = std::get_if<FeatureFrame>(&data[i].data)) {
+          const auto& g = std::get<FeatureFrame>(reference[i].data);
+          ASSERT_EQ(f->features.size(), g.features.size());
+          for (std::size_t k = 0; k < f->features.size(); ++k) {
+            ASSERT_EQ(f->features[k].id, g.features[k].id);
+            pixels = std::max(pixels, (f->features[k].uv - g.features[k].uv).norm());
+          }
+        } else {
+          const auto& c = std::get<PointCloud>(data[i].data);
+          const auto& d = std::get<PointCloud>(reference[i].data);
+          ASSERT_EQ(c.points.size(), d.points.size());
+          for (std::size_t k = 0; k < c.points.size(); ++k) {
+            const double e = Eigen::Vector3d(c.points[k].x - d.points[k].x, c.points[k].y - d.points[k].y,
+                                             c.points[k].z - d.points[k].z).norm();
+            points = std::max(points, e);
+            moved_points += e > 1e-4;
+            ++lidar_points;
+          }
+        }
+      }
+      EXPECT_LT(imu, 1e-9) << scenario << " " << heading;
+      EXPECT_LT(pixels, 1e-6) << scenario << " " << heading;
+      EXPECT_GT(lidar_points, 100000u);
+      EXPECT_EQ(moved_points, 0u) << scenario << " " << heading << ": worst " << points << " m";
+    }
+  }
+}
+
 TEST(SimScenario, FileTrajectoryFromTumAndEuroc) {
   const std::string data = VILOG_SHARED_DATA_DIR;
   auto tum = makeSource("{scenario: file, trajectory_format: tum, trajectory_file: " + data +
