@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace vilog::sim {
@@ -97,23 +98,37 @@ RayCaster::RayCaster(const World& world, double cell_size) : world_(world), cell
   ny_ = std::max(1, static_cast<int>(std::ceil((b[3] + 1.0 - lo_.y()) / cell_)));
   top_z_ = world.topZ();
   std::vector<std::vector<std::uint32_t>> cells(static_cast<size_t>(nx_) * ny_);
-  auto add = [&](double x0, double y0, double x1, double y1, std::uint32_t item) {
+  // `overlaps(i, j)` refines the cells of the bounding rectangle (a turned box covers only some).
+  auto add = [&](double x0, double y0, double x1, double y1, std::uint32_t item,
+                 const std::function<bool(int, int)>& overlaps = nullptr) {
     const int i0 = std::clamp(static_cast<int>(std::floor((x0 - lo_.x()) / cell_)), 0, nx_ - 1);
     const int i1 = std::clamp(static_cast<int>(std::floor((x1 - lo_.x()) / cell_)), 0, nx_ - 1);
     const int j0 = std::clamp(static_cast<int>(std::floor((y0 - lo_.y()) / cell_)), 0, ny_ - 1);
     const int j1 = std::clamp(static_cast<int>(std::floor((y1 - lo_.y()) / cell_)), 0, ny_ - 1);
     for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) cells[static_cast<size_t>(j) * nx_ + i].push_back(item);
+      for (int i = i0; i <= i1; ++i)
+        if (!overlaps || overlaps(i, j)) cells[static_cast<size_t>(j) * nx_ + i].push_back(item);
   };
   box_turns_.reserve(world.boxes.size());
   for (std::uint32_t i = 0; i < world.boxes.size(); ++i) {
     const Box& x = world.boxes[i];
     const Eigen::Vector2d c = 0.5 * (x.lo + x.hi).head<2>(), h = 0.5 * (x.hi - x.lo).head<2>();
     const double cs = std::cos(x.yaw), sn = std::sin(x.yaw);
-    box_turns_.push_back(BoxTurn{c, cs, sn});
+    const Eigen::Vector2d c_turned(cs * c.x() + sn * c.y(), -sn * c.x() + cs * c.y());  // R(yaw)ᵀ·c
+    box_turns_.push_back(BoxTurn{c - c_turned, x.yaw, cs, sn});
     const double ex = std::fabs(cs) * h.x() + std::fabs(sn) * h.y();
     const double ey = std::fabs(sn) * h.x() + std::fabs(cs) * h.y();
-    add(c.x() - ex, c.y() - ey, c.x() + ex, c.y() + ey, encode(kTypeBox, i));
+    if (x.yaw == 0.0) {
+      add(c.x() - ex, c.y() - ey, c.x() + ex, c.y() + ey, encode(kTypeBox, i));
+      continue;
+    }
+    // Separating axes: the cell's own axes hold within the bounding rectangle; test the box's.
+    const double margin = 1e-9 * cell_;
+    add(c.x() - ex, c.y() - ey, c.x() + ex, c.y() + ey, encode(kTypeBox, i), [&](int ci, int cj) {
+      const double gx = lo_.x() + (ci + 0.5) * cell_ - c.x(), gy = lo_.y() + (cj + 0.5) * cell_ - c.y();
+      const double r = 0.5 * cell_ * (std::fabs(cs) + std::fabs(sn)) + margin;  // the cell's half extent on either box axis
+      return std::fabs(cs * gx + sn * gy) <= h.x() + r && std::fabs(-sn * gx + cs * gy) <= h.y() + r;
+    });
   }
   for (std::uint32_t i = 0; i < world.cylinders.size(); ++i) {
     const Cylinder& c = world.cylinders[i];
@@ -130,7 +145,7 @@ RayCaster::RayCaster(const World& world, double cell_size) : world_(world), cell
 }
 
 void RayCaster::testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                         const Eigen::Vector3d& inv_d, RayHit& best) const {
+                         const Eigen::Vector3d& inv_d, TurnedRay& turned, RayHit& best) const {
   const std::uint32_t type = item >> 30, index = item & 0x3FFFFFFFu;
   double t;
   Eigen::Vector3d n;
@@ -148,12 +163,15 @@ void RayCaster::testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eig
       // A turned box: the slab test on the ray in the box's own frame (a rotation about the
       // vertical through its centre keeps distances, so t is the same).
       const BoxTurn& r = box_turns_[index];
-      const double ox = o.x() - r.centre.x(), oy = o.y() - r.centre.y();
-      const Eigen::Vector3d o_box(r.centre.x() + r.cos_yaw * ox + r.sin_yaw * oy,
-                                  r.centre.y() - r.sin_yaw * ox + r.cos_yaw * oy, o.z());
-      const Eigen::Vector3d d_box(r.cos_yaw * d.x() + r.sin_yaw * d.y(),
-                                  -r.sin_yaw * d.x() + r.cos_yaw * d.y(), d.z());
-      if (hitBox(box, o_box, d_box.cwiseInverse(), best.t, t, n) && t < best.t) {
+      if (!turned.valid || turned.yaw != r.yaw) {
+        turned.yaw = r.yaw;
+        turned.valid = true;
+        turned.o = Eigen::Vector3d(r.cos_yaw * o.x() + r.sin_yaw * o.y(), -r.sin_yaw * o.x() + r.cos_yaw * o.y(), o.z());
+        turned.d = Eigen::Vector3d(r.cos_yaw * d.x() + r.sin_yaw * d.y(), -r.sin_yaw * d.x() + r.cos_yaw * d.y(), d.z());
+        turned.inv_d = turned.d.cwiseInverse();
+      }
+      const Eigen::Vector3d o_box(turned.o.x() + r.offset.x(), turned.o.y() + r.offset.y(), turned.o.z());
+      if (hitBox(box, o_box, turned.inv_d, best.t, t, n) && t < best.t) {
         best.t = t;
         best.kind = SurfaceKind::kBuilding;
         best.normal = Eigen::Vector3d(r.cos_yaw * n.x() - r.sin_yaw * n.y(),
@@ -189,6 +207,7 @@ bool RayCaster::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
     }
   }
   const Eigen::Vector3d inv_d = d.cwiseInverse();
+  TurnedRay turned;
   // Stop walking once the ray is above everything.
   double t_walk = best.t;
   if (d.z() > 0) t_walk = std::min(t_walk, (top_z_ - o.z()) / d.z());
@@ -218,7 +237,7 @@ bool RayCaster::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
     const double dtx = std::fabs(cell_ * inv_d.x()), dty = std::fabs(cell_ * inv_d.y());
     while (true) {
       const size_t c = static_cast<size_t>(iy) * nx_ + ix;
-      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) testItem(cell_items_[k], o, d, inv_d, best);
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) testItem(cell_items_[k], o, d, inv_d, turned, best);
       const double t_cell_exit = std::min(tx, ty);
       if (best.t <= t_cell_exit || t_cell_exit > t_exit) break;
       if (tx < ty) {
@@ -250,9 +269,10 @@ bool RayCaster::castBruteForce(const Eigen::Vector3d& o, const Eigen::Vector3d& 
     }
   }
   const Eigen::Vector3d inv_d = d.cwiseInverse();
-  for (std::uint32_t i = 0; i < world_.boxes.size(); ++i) testItem(encode(kTypeBox, i), o, d, inv_d, best);
-  for (std::uint32_t i = 0; i < world_.cylinders.size(); ++i) testItem(encode(kTypeCylinder, i), o, d, inv_d, best);
-  for (std::uint32_t i = 0; i < world_.spheres.size(); ++i) testItem(encode(kTypeSphere, i), o, d, inv_d, best);
+  TurnedRay turned;
+  for (std::uint32_t i = 0; i < world_.boxes.size(); ++i) testItem(encode(kTypeBox, i), o, d, inv_d, turned, best);
+  for (std::uint32_t i = 0; i < world_.cylinders.size(); ++i) testItem(encode(kTypeCylinder, i), o, d, inv_d, turned, best);
+  for (std::uint32_t i = 0; i < world_.spheres.size(); ++i) testItem(encode(kTypeSphere, i), o, d, inv_d, turned, best);
   if (best.kind == SurfaceKind::kNone) return false;
   hit = best;
   return true;

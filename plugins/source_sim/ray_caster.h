@@ -32,14 +32,22 @@ class RayCaster {
   bool castBruteForce(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, RayHit& hit) const;
 
  private:
-  void testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                const Eigen::Vector3d& inv_d, RayHit& best) const;
-
-  // A box's turn (Box::yaw) about its centre, its cosine and sine computed once.
+  // A box's turn (Box::yaw) about its centre c: the ray in the box's own frame is
+  // R(yaw)ᵀ·o + offset with offset = c − R(yaw)ᵀ·c, so the turned ray is computed once per yaw
+  // (a scene's boxes share one, usually) and moved per box by its offset.
   struct BoxTurn {
-    Eigen::Vector2d centre;
-    double cos_yaw, sin_yaw;
+    Eigen::Vector2d offset;
+    double yaw, cos_yaw, sin_yaw;
   };
+  // The ray turned by R(yaw)ᵀ, for the yaw it was last computed for.
+  struct TurnedRay {
+    double yaw = 0.0;
+    bool valid = false;
+    Eigen::Vector3d o, d, inv_d;
+  };
+
+  void testItem(std::uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                const Eigen::Vector3d& inv_d, TurnedRay& turned, RayHit& best) const;
 
   const World& world_;
   std::vector<BoxTurn> box_turns_;  // by box index

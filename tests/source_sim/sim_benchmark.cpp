@@ -9,9 +9,11 @@
 
 namespace {
 
-std::unique_ptr<vilog::sim::SimSource> makeUrban(double duration) {
+// The urban scenario at its default start heading (37 deg: turned boxes), or at `heading`.
+std::unique_ptr<vilog::sim::SimSource> makeUrban(double duration, const std::string& heading = "") {
   auto source = std::make_unique<vilog::sim::SimSource>();
-  source->configure(YAML::Load("{scenario: urban, duration_s: " + std::to_string(duration) + "}"),
+  source->configure(YAML::Load("{scenario: urban, duration_s: " + std::to_string(duration) +
+                               (heading.empty() ? "" : ", start_heading_deg: " + heading) + "}"),
                     vilog::PluginContext{"source", "source", "", nullptr});
   vilog::SourceContext context;
   for (const auto& [name, plugin] : {std::pair{"imu0", "imu"}, {"cam0", "camera"}, {"lidar0", "lidar"}, {"gnss0", "gnss"}}) {
@@ -38,9 +40,9 @@ void BM_UrbanAllSensorsStreamed(benchmark::State& state) {
 }
 BENCHMARK(BM_UrbanAllSensorsStreamed)->Arg(1200)->Arg(60)->Unit(benchmark::kSecond)->Iterations(1);
 
-template <bool kIndexed>
+template <bool kIndexed, bool kAxisAligned = false>
 void BM_Rays(benchmark::State& state) {
-  auto source = makeUrban(1200);
+  auto source = makeUrban(1200, kAxisAligned ? "0" : "");
   const auto& caster = source->caster();
   const auto& traj = source->scenario().trajectory;
   vilog::sim::RandomStream rng(1, "bench");
@@ -62,6 +64,8 @@ void BM_Rays(benchmark::State& state) {
 }
 BENCHMARK(BM_Rays<true>)->Name("BM_RaysIndexed");
 BENCHMARK(BM_Rays<false>)->Name("BM_RaysBruteForce");
+// Heading 0: every box axis-aligned (the slab test without the turn), the baseline of the above.
+BENCHMARK(BM_Rays<true, true>)->Name("BM_RaysIndexedHeading0");
 
 }  // namespace
 
