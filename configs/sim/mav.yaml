@@ -4,6 +4,9 @@
 # later issues, so `vilog run` on this file itself exits 2: no plugin named 'camera').
 #   vilog sim configs/sim/mav.yaml --out out/mav_data --set source.seed=7
 #   vilog run configs/sim/mav_ig.yaml --set source.seed=7
+# `mav: {attitude_sweep_deg: 20}` adds ±20 deg roll and pitch sweeps in flight (every extrinsic
+# axis excited; without them the attitude follows the thrust, <= 6 deg in cruise):
+#   vilog sim configs/sim/mav.yaml --out out/mav_sweeps --set source.mav.attitude_sweep_deg=20
 source:
   plugin: sim
   scenario: mav

@@ -23,7 +23,7 @@ struct YawTurn {
 
 }  // namespace
 
-Scenario makeMavScenario(double duration_s, std::uint64_t seed) {
+Scenario makeMavScenario(double duration_s, std::uint64_t seed, double attitude_sweep_rad) {
   Scenario scenario;
   scenario.name = "mav";
   scenario.duration_s = duration_s;
@@ -74,6 +74,11 @@ Scenario makeMavScenario(double duration_s, std::uint64_t seed) {
     Eigen::Vector3d ypr = so3::yawPitchRoll(R);
     ypr[0] = prev_yaw + std::remainder(ypr[0] - prev_yaw, 2 * M_PI);
     prev_yaw = ypr[0];
+    if (attitude_sweep_rad > 0.0) {
+      const double tf = t - t_up;
+      ypr[1] += attitude_sweep_rad * flying(t) * std::sin(2 * M_PI * tf / 8.3);
+      ypr[2] += attitude_sweep_rad * flying(t) * std::sin(2 * M_PI * tf / 6.0);
+    }
     samples[k].t = t;
     samples[k].p = p;
     samples[k].ypr = ypr;

@@ -10,6 +10,11 @@ namespace vilog::sim {
 /// ~4 rad/s, at random times from the "trajectory" stream), landing, 3 s on the ground. Roll and
 /// pitch follow the thrust direction a_w + g, as a multirotor's do. The scene ("world" stream):
 /// buildings around a 90 m courtyard, trees and poles inside.
-Scenario makeMavScenario(double duration_s, std::uint64_t seed);
+///
+/// `attitude_sweep_rad` > 0 adds roll and pitch sweeps of that amplitude while flying (roll
+/// period 6 s, pitch 8.3 s, so the two never lock), faded in with the take-off and out with the
+/// landing: with ±20° every axis of a camera or LiDAR extrinsic is excited (the thrust-following
+/// attitude alone tilts ≤ 6°). The IMU still follows from the trajectory's exact derivatives.
+Scenario makeMavScenario(double duration_s, std::uint64_t seed, double attitude_sweep_rad = 0.0);
 
 }  // namespace vilog::sim

@@ -50,6 +50,13 @@ ParamSchema SimSource::parameters() const {
           .withDefault(num(kDefaultStartHeadingDeg))
           .range(-360, 360)
           .unit("deg"),
+      ParamSpec::map("mav", "the mav scenario's options",
+                     {ParamSpec::real("attitude_sweep_deg",
+                                      "roll and pitch sweeps while flying, ± this (e.g. 20: every extrinsic axis "
+                                      "excited); 0 = off, the attitude follows the thrust (<= 6 deg)")
+                          .withDefault("0")
+                          .range(0, 30)
+                          .unit("deg")}),
       ParamSpec::map("origin", "geodetic origin of the ENU world frame",
                      {ParamSpec::real("lat_deg", "latitude").withDefault(num(origin.lat_deg)).range(-90, 90).unit("deg"),
                       ParamSpec::real("lon_deg", "longitude").withDefault(num(origin.lon_deg)).range(-180, 180).unit("deg"),

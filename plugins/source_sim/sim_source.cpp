@@ -108,7 +108,9 @@ void SimSource::buildScenario(const std::string& config_dir) {
                                     : parseSpeedProfile(readFile(resolvePath(config_dir, profile)), profile);
     scenario_ = std::make_unique<Scenario>(makeUrbanScenario(options, seed_));
   } else if (scenario_name_ == "mav") {
-    scenario_ = std::make_unique<Scenario>(makeMavScenario(duration_s_ > 0 ? duration_s_ : 150.0, seed_));
+    const double sweep_deg = readOr<double>(child(params_, "mav"), "attitude_sweep_deg", 0.0, path + ".mav");
+    scenario_ = std::make_unique<Scenario>(
+        makeMavScenario(duration_s_ > 0 ? duration_s_ : 150.0, seed_, sweep_deg * M_PI / 180.0));
   } else {
     scenario_ = std::make_unique<Scenario>(
         makeFileScenario(resolvePath(config_dir, readOr<std::string>(params_, "trajectory_file", "", path)),

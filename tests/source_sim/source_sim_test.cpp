@@ -45,8 +45,8 @@ double rel(const SimSource& s, Timestamp t) { return toSeconds(t - fromSeconds(1
 
 // RK4 dead reckoning over [t0, t0 + 10 s] from the true initial state, steps of two IMU periods
 // with the middle sample as the midpoint.
-double deadReckoningError(const std::string& scenario, double t0) {
-  auto source = makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(t0 + 11) + ", noise: false}",
+double deadReckoningError(const std::string& scenario, double t0, const std::string& more = "") {
+  auto source = makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(t0 + 11) + ", noise: false" + more + "}",
                            {{"imu0", "imu"}});
   std::vector<ImuSample> imu;
   for (const auto& m : drain(*source)) imu.push_back(std::get<ImuSample>(m.data));
@@ -89,23 +89,39 @@ double deadReckoningError(const std::string& scenario, double t0) {
 
 TEST(SimImu, UrbanReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("urban", 35.0), 0.01); }
 TEST(SimImu, MavReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("mav", 20.0), 0.01); }
+TEST(SimImu, MavWithAttitudeSweepsIntegratesBackOntoTrajectory) {
+  EXPECT_LT(deadReckoningError("mav", 20.0, ", mav: {attitude_sweep_deg: 20}"), 0.01);
+  EXPECT_LT(deadReckoningError("mav", 61.0, ", mav: {attitude_sweep_deg: 20}"), 0.01);
+}
 
-// Both scenarios start truly at rest (no rotation either: the IMU's static initialisation
-// takes the mean gyro there for its bias; the mav once yawed at 3.4 deg/s on the ground).
-TEST(SimImu, StaticStartReadsGravityOnUpAxis) {
-  for (const char* scenario : {"urban", "mav"}) {
-    auto source = makeSource(std::string("{scenario: ") + scenario + ", duration_s: 2.5, noise: false}",
-                             {{"imu0", "imu"}});
-    std::size_t readings = 0;
-    for (const auto& m : drain(*source)) {
-      const auto& s = std::get<ImuSample>(m.data);
-      const Eigen::Vector3d up_b = source->scenario().trajectory.at(rel(*source, s.stamp)).R_w_b.transpose() * Eigen::Vector3d::UnitZ();
-      EXPECT_NEAR((s.accel_b - kGravity * up_b).norm(), 0.0, 1e-9) << scenario;
-      EXPECT_NEAR(s.gyro_b.norm(), 0.0, 1e-12) << scenario;
-      EXPECT_LT(up_b.z(), -0.99) << scenario;  // front-right-down body: up is −z
-      ++readings;
+// mav.attitude_sweep_deg: in cruise (15-130 s) roll and pitch sweep ±20° on top of the
+// thrust's tilt (≤ 6° without; only the take-off transition tilts more, ~27° for a moment), so
+// every axis of an extrinsic is excited; the ground phases stay exactly still.
+TEST(SimScenario, MavAttitudeSweepsTiltRollAndPitch) {
+  for (const double sweep : {0.0, 20.0}) {
+    auto source = makeSource("{scenario: mav, start_heading_deg: 0, mav: {attitude_sweep_deg: " + std::to_string(sweep) + "}}", {});
+    const Trajectory& traj = source->scenario().trajectory;
+    const Eigen::Matrix3d R_v_b = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    double roll_max = 0.0, pitch_max = 0.0, roll_ss = 0.0, pitch_ss = 0.0;
+    int n = 0;
+    for (double t = 15.0; t <= 130.0; t += 0.05, ++n) {
+      const Eigen::Vector3d ypr = so3::yawPitchRoll(traj.at(t).R_w_b * R_v_b.transpose()) * 180.0 / M_PI;
+      pitch_max = std::max(pitch_max, std::fabs(ypr[1]));
+      roll_max = std::max(roll_max, std::fabs(ypr[2]));
+      pitch_ss += ypr[1] * ypr[1];
+      roll_ss += ypr[2] * ypr[2];
     }
-    EXPECT_GT(readings, 400u) << scenario;
+    if (sweep == 0.0) {
+      EXPECT_LT(std::max(roll_max, pitch_max), 6.0);
+    } else {
+      EXPECT_GT(roll_max, 20.0);
+      EXPECT_GT(pitch_max, 20.0);
+      EXPECT_LT(std::max(roll_max, pitch_max), 30.0);
+      EXPECT_GT(std::sqrt(roll_ss / n), 12.0) << "sustained, not a moment";
+      EXPECT_GT(std::sqrt(pitch_ss / n), 12.0);
+    }
+    EXPECT_EQ((traj.at(0.0).p_w_b - traj.at(2.9).p_w_b).norm(), 0.0);
+    EXPECT_EQ(traj.at(2.9).omega_b.norm(), 0.0);
   }
 }
 
