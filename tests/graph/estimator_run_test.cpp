@@ -195,5 +195,41 @@ TEST(EstimatorRun, AMeasurementAtTheKeyframesOwnStampIsInItsWindow) {
   fs::remove_all(out);
 }
 
+// sensors.<name>.stamp_shift_s: the plugin receives exactly stamp + shift, the others their
+// stamps unchanged, and the stream the plugins see stays in stamp order.
+TEST(EstimatorRun, StampShiftMovesExactlyThatSensorsStampsAndKeepsOrder) {
+  const fs::path out = fs::temp_directory_path() / "vilog_graph_estimator_run_shift";
+  fs::remove_all(out);
+  RunSetup s(out.string(), false);
+  s.run.sensors[1].node.stamp_shift_s = -0.0173;  // gnss0
+  std::vector<std::pair<std::string, Timestamp>> seen;
+  const auto imu_consume = s.imu->on_consume;
+  s.imu->on_consume = [&](const MeasurementData& m) {
+    seen.emplace_back("imu0", stampOf(m));
+    imu_consume(m);
+  };
+  s.gnss->on_consume = [&](const MeasurementData& m) { seen.emplace_back("gnss0", stampOf(m)); };
+  EstimatorRunOptions options;
+  options.progress = false;
+  {
+    EstimatorRun estimator(s.run, options);
+    estimator.execute();
+  }
+  std::vector<Timestamp> imu, gnss;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    if (i > 0) ASSERT_LE(seen[i - 1].second, seen[i].second) << i;
+    (seen[i].first == "imu0" ? imu : gnss).push_back(seen[i].second);
+  }
+  std::vector<Timestamp> imu_source, gnss_source;
+  for (const Measurement& m : s.source->data) {
+    if (m.sensor == "imu0") imu_source.push_back(stampOf(m.data));
+    if (m.sensor == "gnss0") gnss_source.push_back(stampOf(m.data) - 17300000);
+  }
+  EXPECT_EQ(imu, imu_source);
+  EXPECT_EQ(gnss, gnss_source);
+  EXPECT_EQ(gnss.size(), 3u);
+  fs::remove_all(out);
+}
+
 }  // namespace
 }  // namespace vilog::kernel::test

@@ -18,6 +18,13 @@ int runSim(const std::string& config, const std::string& out,
            const std::vector<std::string>& sets, const std::string& bag) {
   kernel::RunAssembly run =
       kernel::assembleRun(config, sets, out, kernel::AssemblyScope::kSourceOnly);
+  for (const kernel::SensorInstance& sensor : run.sensors) {
+    if (sensor.node.stamp_shift_s) {
+      spdlog::info("sim: {}.stamp_shift_s is applied by `vilog run` between the source and the "
+                   "plugins; the data set is written unshifted",
+                   sensor.node.path);
+    }
+  }
   if (!bag.empty()) {
     throw NotBuiltError("writing a ROS bag (--bag) is not built yet; write a folder with --out");
   }

@@ -14,6 +14,13 @@ const char* const kDefaultPolicyPlugin = "chi2";
 
 bool isPluginName(const YAML::Node& node) { return node.IsScalar() && !node.Scalar().empty(); }
 
+ParamSchema stampShiftSchema() {
+  return {ParamSpec::real("stamp_shift_s",
+                          "added to every stamp of the sensor before its plugin sees it")
+              .range(-kMaxStampShiftS, kMaxStampShiftS)
+              .unit("s")};
+}
+
 // Checks a plugin node's kernel keys; returns a copy with `plugin` first (filled with
 // `default_plugin` when absent and a default exists), then the other keys in the file's order.
 YAML::Node checkPluginNode(const YAML::Node& node, const std::string& path,
@@ -42,6 +49,13 @@ YAML::Node checkPluginNode(const YAML::Node& node, const std::string& path,
     if (topic.IsDefined() && !topic.IsScalar()) {
       throw ConfigError(joinKeyPath(path, "topic"),
                         "expected a topic name (a string), got " + describeNode(topic));
+    }
+    const YAML::Node shift = findChild(map, "stamp_shift_s");
+    if (shift.IsDefined()) {
+      // The SDK's checks of a number (type, NaN, range), with their messages.
+      YAML::Node probe(YAML::NodeType::Map);
+      probe.force_insert("stamp_shift_s", YAML::Clone(shift));
+      validateParameters(probe, stampShiftSchema(), path);
     }
   }
   for (YAML::const_iterator it = map.begin(); it != map.end(); ++it) {
@@ -201,6 +215,15 @@ PluginNode splitPluginNode(const YAML::Node& node, const std::string& path, bool
       result.topic = it->second.Scalar();
       continue;
     }
+    if (is_sensor && key == "stamp_shift_s") {
+      try {
+        result.stamp_shift_s = it->second.as<double>();
+      } catch (const YAML::Exception&) {
+        throw ConfigError(joinKeyPath(path, "stamp_shift_s"),
+                          "expected a number of seconds, got " + describeNode(it->second));
+      }
+      continue;
+    }
     result.params.force_insert(key, YAML::Clone(it->second));
   }
   return result;
@@ -233,6 +256,9 @@ YAML::Node joinPluginNode(const PluginNode& node, const YAML::Node& validated_pa
   YAML::Node out(YAML::NodeType::Map);
   out.force_insert("plugin", node.plugin);
   if (!node.topic.empty()) out.force_insert("topic", node.topic);
+  if (node.stamp_shift_s) {
+    out.force_insert("stamp_shift_s", YAML::Load(formatParamNumber(*node.stamp_shift_s)));
+  }
   if (validated_params.IsMap()) {
     for (YAML::const_iterator it = validated_params.begin(); it != validated_params.end(); ++it) {
       out.force_insert(YAML::Clone(it->first), YAML::Clone(it->second));

@@ -1,6 +1,7 @@
 #pragma once
 #include <yaml-cpp/yaml.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace vilog::kernel {
 ///   policy        the policy plugin's node: `plugin` (default "chi2") + its parameters
 ///   sensors       sensor name → `plugin` (required), `topic` (optional) + the plugin's parameters
 ///   output        dir (default "out/run")
+/// A sensor may also say `stamp_shift_s` (seconds, |s| <= kMaxStampShiftS; see PluginNode).
 /// `source`, `policy` and each sensor are kAny here: their kernel keys are checked by
 /// validateRunConfig, the rest by the plugin's own schema (validatePluginParams).
 ParamSchema runConfigSchema();
@@ -28,9 +30,16 @@ ParamSchema runConfigSchema();
 /// `document` (file:line, or the `--set` that wrote the key).
 YAML::Node validateRunConfig(const ConfigDocument& document);
 
+/// The largest |stamp_shift_s| a sensor may have, s (the run loop's reorder buffer holds
+/// what a shift lets overtake).
+inline constexpr double kMaxStampShiftS = 1.0;
+
 /// A plugin's node split into the kernel's keys and the plugin's own parameters.
 ///   plugin    the plugin name (`plugin:`).
 ///   topic     a sensor's `topic:` ("" when absent: the source decides).
+///   stamp_shift_s  a sensor's `stamp_shift_s:` (absent: none), an offset the kernel adds to
+///             every stamp of the sensor between the source and the plugin (an injected time
+///             offset: with t_true = t_stamp + dt, the plugin has dt_true − s to find).
 ///   params    every other key (deep copies, in the file's order), for the plugin's schema.
 ///   path      the node's dotted key path ("sensors.imu0", "source", "policy").
 ///   instance  the last segment of `path` ("imu0", "source", "policy"), PluginContext::instance.
@@ -40,10 +49,11 @@ struct PluginNode {
   YAML::Node params;
   std::string path;
   std::string instance;
+  std::optional<double> stamp_shift_s;
 };
 
-/// Splits `node` (a map) into a PluginNode. `topic` is a kernel key only when `is_sensor`; for
-/// a source or a policy it stays with the plugin's parameters. Throws ConfigError (without a
+/// Splits `node` (a map) into a PluginNode. `topic` and `stamp_shift_s` are kernel keys only
+/// when `is_sensor`; for a source or a policy they stay with the plugin's parameters. Throws ConfigError (without a
 /// location) when the node is not a map or `plugin` is missing, empty or not a string; use it on
 /// the root validateRunConfig returned, where the defaults of `plugin` are filled in.
 PluginNode splitPluginNode(const YAML::Node& node, const std::string& path, bool is_sensor);
@@ -65,8 +75,8 @@ RunPluginNodes splitRunConfig(const YAML::Node& validated_root);
 YAML::Node validatePluginParams(const ConfigDocument& document, const PluginNode& node,
                                 const ParamSchema& schema);
 
-/// The node the effective config shows for a plugin: `plugin`, `topic` (when not empty), then
-/// the validated parameters.
+/// The node the effective config shows for a plugin: `plugin`, `topic` (when not empty),
+/// `stamp_shift_s` (when given), then the validated parameters.
 YAML::Node joinPluginNode(const PluginNode& node, const YAML::Node& validated_params);
 
 }  // namespace vilog::kernel

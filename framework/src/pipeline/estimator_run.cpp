@@ -10,6 +10,7 @@
 #include "graph/graph_options.h"
 #include "graph/service_registry.h"
 #include "output/run_outputs.h"
+#include "pipeline/stamp_shift.h"
 #include "plugin_host/plugin_call.h"
 #include "state/state_registry.h"
 
@@ -92,8 +93,31 @@ EstimatorTotals EstimatorRun::execute() {
                  totals.topology.empty() ? "-" : totals.topology.c_str());
   };
 
+  // sensors.<name>.stamp_shift_s: applied here, between the source and the plugins (the source
+  // never sees it), the stream kept in stamp order.
+  std::map<std::string, Timestamp> shifts;
+  for (const SensorInstance& sensor : run_.sensors) {
+    if (sensor.node.stamp_shift_s) shifts[sensor.node.instance] = fromSeconds(*sensor.node.stamp_shift_s);
+  }
+  StampShifter shifter(shifts);
+  bool source_done = false;
+  auto next = [&](Measurement& out) {
+    if (!shifter.active()) return callPlugin("source", "next()", [&] { return source->next(out); });
+    while (!shifter.pop(out)) {
+      if (source_done) return false;
+      Measurement raw;
+      if (callPlugin("source", "next()", [&] { return source->next(raw); })) {
+        shifter.push(std::move(raw));
+      } else {
+        source_done = true;
+        shifter.finish();
+      }
+    }
+    return true;
+  };
+
   Measurement measurement;
-  while (callPlugin("source", "next()", [&] { return source->next(measurement); })) {
+  while (next(measurement)) {
     const Timestamp stamp = stampOf(measurement.data);
     if (!any) {
       first_stamp = stamp;

@@ -38,7 +38,8 @@ struct EstimatorRunOptions {
 /// The estimator's run loop (docs/estimator_protocol.md) over an assembled run: initialises
 /// every sensor (SensorContext: the state registry, the graph manager, the services, its
 /// logger), opens the source, hands each measurement to its sensor's consume() (by
-/// Measurement.sensor) in stream order, makes keyframes on schedule after each measurement,
+/// Measurement.sensor) in stream order (a sensor's stamp_shift_s added to its stamps first, the
+/// stream re-sorted: StampShifter), makes keyframes on schedule after each measurement,
 /// solves a window whenever the graph manager is ready (and once more at the end of the data),
 /// and writes everything through RunOutputs into the run's output folder. Ground truth goes to
 /// RunOutputs::finish only: the estimator never sees it.

@@ -152,9 +152,11 @@ RunAssembly assembleRun(const std::string& config_path,
     }
     // The source sees the sensor's node as the estimator is told it (with the plugin's
     // defaults when the plugin is built); a source holds its own truth.
-    YAML::Node config = sensors_node[node.instance];
+    // A stamp shift is the kernel's, applied after the source: the source does not see it.
+    YAML::Node config = YAML::Clone(sensors_node[node.instance]);
+    if (config.IsMap()) config.remove("stamp_shift_s");
     run.source_context.sensors.push_back(
-        SensorRequest{node.instance, node.plugin, node.topic, YAML::Clone(config)});
+        SensorRequest{node.instance, node.plugin, node.topic, config});
     run.sensors.push_back(std::move(instance));
   }
   if (scope == AssemblyScope::kEverything) {
