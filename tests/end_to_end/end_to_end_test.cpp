@@ -1,11 +1,13 @@
 // `vilog run` end to end through the plugin host: simulated urban IG data, live and replayed
 // from a data-set folder, with and without ground truth.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -76,6 +78,35 @@ std::string UrbanIgEndToEnd::config_, UrbanIgEndToEnd::sets_, UrbanIgEndToEnd::l
     UrbanIgEndToEnd::sim_output_, UrbanIgEndToEnd::replay_output_, UrbanIgEndToEnd::no_gt_output_;
 int UrbanIgEndToEnd::live_status_ = -1, UrbanIgEndToEnd::sim_status_ = -1,
     UrbanIgEndToEnd::replay_status_ = -1, UrbanIgEndToEnd::no_gt_status_ = -1;
+
+// `vilog eval --series`: the per-pose errors of the run against the data set's ground truth;
+// their RMS are the ATE and the ARE that summary.json reports (same association, same alignment).
+TEST_F(UrbanIgEndToEnd, EvalSeriesRmsIsTheSummarysAteAndAre) {
+  ASSERT_EQ(live_status_, 0) << live_output_;
+  ASSERT_EQ(sim_status_, 0) << sim_output_;
+  const fs::path series = root_ / "series.csv";
+  std::string out;
+  ASSERT_EQ(runVilog("eval " + (root_ / "live" / "trajectory.tum").string() + " " +
+                         (root_ / "data" / "groundtruth.tum").string() + " --series " + series.string(),
+                     &out),
+            0)
+      << out;
+  const std::vector<std::string> lines = vilog::e2e::readLines(series);
+  ASSERT_GT(lines.size(), 100u);
+  EXPECT_EQ(lines[0], "stamp_s,translation_error_m,rotation_error_deg");
+  double sst = 0.0, ssr = 0.0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = vilog::e2e::splitCsv(lines[i]);
+    ASSERT_EQ(f.size(), 3u) << lines[i];
+    sst += std::stod(f[1]) * std::stod(f[1]);
+    ssr += std::stod(f[2]) * std::stod(f[2]);
+  }
+  const double n = static_cast<double>(lines.size() - 1);
+  const YAML::Node summary = YAML::LoadFile((root_ / "live" / "summary.json").string());
+  EXPECT_EQ(static_cast<std::size_t>(n), summary["matched_poses"].as<std::size_t>());
+  EXPECT_NEAR(std::sqrt(sst / n), summary["ate_m"].as<double>(), 1e-8);
+  EXPECT_NEAR(std::sqrt(ssr / n), summary["are_deg"].as<double>(), 1e-7);
+}
 
 TEST_F(UrbanIgEndToEnd, RunsAndWritesEveryOutput) {
   ASSERT_EQ(live_status_, 0) << live_output_;

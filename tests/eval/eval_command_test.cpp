@@ -6,9 +6,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include "eval/accuracy.h"
@@ -108,6 +113,57 @@ TEST(RunEval, BadOptionsAreConfigErrors) {
   o.unit = "m";
   o.delta = -1;
   expectConfigError(o, "--delta");
+}
+
+// --series: per matched pose, after the same alignment. Its translation errors' RMS is the ATE
+// the table prints, its rotation errors' RMS the ARE (evo's figures for V102).
+std::vector<std::vector<std::string>> readCsv(const std::string& path, std::string* header) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, *header);
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+TEST(RunEval, SeriesRmsIsTheAteAndTheAre) {
+  const std::string path = (std::filesystem::temp_directory_path() / "vilog_eval_series.csv").string();
+  EvalOptions o = v102();
+  o.series = path;
+  std::ostringstream out;
+  ASSERT_EQ(runEval(o, out), 0);
+  std::string header;
+  const auto rows = readCsv(path, &header);
+  EXPECT_EQ(header, "stamp_s,translation_error_m,rotation_error_deg");
+  ASSERT_EQ(rows.size(), 798u);
+  double sst = 0.0, ssr = 0.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 3u);
+    EXPECT_EQ(rows[i][0].size() - rows[i][0].find('.'), 10u) << "nine decimals: " << rows[i][0];
+    if (i > 0) EXPECT_LE(std::stod(rows[i - 1][0]), std::stod(rows[i][0]));  // V102.txt repeats 4 stamps
+    sst += std::pow(std::stod(rows[i][1]), 2);
+    ssr += std::pow(std::stod(rows[i][2]), 2);
+  }
+  const double ate = std::sqrt(sst / rows.size()), are = std::sqrt(ssr / rows.size());
+  EXPECT_NEAR(ate, kV102AteSe3, 1e-8);
+  EXPECT_NEAR(are, kV102AreSe3, 1e-8);
+  char printed[64];
+  std::snprintf(printed, sizeof(printed), "      rmse\t%.6f\n", ate);
+  EXPECT_NE(out.str().find(printed), std::string::npos) << out.str();
+  std::filesystem::remove(path);
+
+  o.rpe = true;
+  try {
+    evaluate(o);
+    ADD_FAILURE() << "--series with --rpe";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.keyPath(), "--series");
+  }
 }
 
 TEST(RunEval, BadInputIsAnInputErrorNamingTheFile) {

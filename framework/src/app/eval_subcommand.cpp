@@ -54,6 +54,11 @@ Command registerEvalCommand(CLI::App& root) {
       ->needs(rpe);
   // Machine-readable output: one JSON object with the settings, alignment and statistics.
   app->add_flag("--json", options->json, "print JSON instead of the table");
+  // Per matched pose, after the same alignment: the series behind the ATE and the ARE.
+  app->add_option("--series", options->series,
+                  "APE: write stamp_s,translation_error_m,rotation_error_deg per matched pose "
+                  "(after the alignment) to this CSV file")
+      ->excludes(rpe);
 
   Command command;
   command.app = app;

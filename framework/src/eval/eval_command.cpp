@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 #include "eval/ape.h"
 #include "eval/association.h"
@@ -83,6 +84,9 @@ EvalResult evaluate(const EvalOptions& options) {
   r.relation = parseOption(parsePoseRelation, options.relation, "--relation",
                            "one of trans, angle_deg, full");
   r.rpe = options.rpe;
+  if (r.rpe && !options.series.empty()) {
+    throw ConfigError("--series", "the per-pose errors of the APE: not with --rpe");
+  }
   if (r.rpe) {
     r.rpe_options.relation = r.relation;
     r.rpe_options.unit =
@@ -103,6 +107,7 @@ EvalResult evaluate(const EvalOptions& options) {
   // evo's pose matrices: KITTI's as written, the others from their quaternions.
   PoseMatrices est;
   PoseMatrices ref;
+  std::vector<Timestamp> stamps;  // the estimate's, of each matched pair
   if (r.format == TrajectoryFormat::kKitti) {
     const PoseMatrices estimate = readKittiPoseMatrices(options.estimate);
     const PoseMatrices groundtruth = readKittiPoseMatrices(options.groundtruth);
@@ -112,13 +117,16 @@ EvalResult evaluate(const EvalOptions& options) {
     est = selectPoses(estimate, association.estimate_ids);
     ref = selectPoses(groundtruth, association.groundtruth_ids);
     r.matched_poses = association.size();
+    for (std::size_t i = 0; i < association.size(); ++i) stamps.push_back(fromSeconds(i));
   } else {
     const Trajectory estimate = readTumTrajectory(options.estimate);
     const Trajectory groundtruth = readTrajectory(options.groundtruth, r.format);
     r.estimate_poses = estimate.size();
     r.groundtruth_poses = groundtruth.size();
     const Association association = associateByTime(estimate, groundtruth, kEvoMaxTimeDiff);
-    est = toPoseMatrices(selectPoses(estimate, association.estimate_ids));
+    const Trajectory matched = selectPoses(estimate, association.estimate_ids);
+    for (const StampedPose& pose : matched) stamps.push_back(pose.t);
+    est = toPoseMatrices(matched);
     ref = toPoseMatrices(selectPoses(groundtruth, association.groundtruth_ids));
     r.matched_poses = association.size();
   }
@@ -132,6 +140,7 @@ EvalResult evaluate(const EvalOptions& options) {
   } else {
     r.errors = computeApe(est, ref, r.relation);
   }
+  if (!options.series.empty()) r.series = computeErrorSeries(est, ref, std::move(stamps));
   r.stats = computeStatistics(r.errors);
   r.title = evoTitle(r);
   return r;
@@ -221,6 +230,9 @@ void printEvalJson(const EvalOptions& options, const EvalResult& r, std::ostream
 
 int runEval(const EvalOptions& options, std::ostream& out) {
   const EvalResult result = evaluate(options);
+  if (!options.series.empty()) {
+    writeErrorSeriesCsv(result.series, options.series, result.format == TrajectoryFormat::kKitti);
+  }
   if (options.json) {
     printEvalJson(options, result, out);
   } else {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/error_series.h"
 #include "eval/pose_relation.h"
 #include "eval/rpe.h"
 #include "eval/statistics.h"
@@ -26,6 +27,7 @@ struct EvalOptions {
   std::string unit = "frames";      ///< frames | m
   bool all_pairs = false;           ///< RPE over all pairs with the step, not back-to-back ones
   bool json = false;                ///< print JSON instead of the table
+  std::string series;               ///< APE: also write the per-pose errors here (ErrorSeries CSV)
 };
 
 /// Everything one evaluation produced.
@@ -43,6 +45,7 @@ struct EvalResult {
   IdPairs rpe_pairs;                ///< the pairs compared, when rpe
   std::vector<double> errors;       ///< one error value per matched pose (APE) or pair (RPE)
   ErrorStatistics stats;
+  ErrorSeries series;               ///< with options.series: both errors of every matched pose
 };
 
 /// Reads, associates, aligns and computes as evo_ape / evo_rpe do with the same settings.
@@ -56,8 +59,9 @@ void printEvalTable(const EvalOptions& options, const EvalResult& result, std::o
 /// The same as one JSON object, full double precision.
 void printEvalJson(const EvalOptions& options, const EvalResult& result, std::ostream& out);
 
-/// `vilog eval`: evaluate() and print the table (or JSON with options.json) to `out`. Returns the
-/// exit code (0); errors are thrown as evaluate() throws them.
+/// `vilog eval`: evaluate() and print the table (or JSON with options.json) to `out`, and write
+/// the error series to options.series when given. Returns the exit code (0); errors are thrown as
+/// evaluate() throws them (a series with --rpe is a ConfigError: it is per pose, APE only).
 int runEval(const EvalOptions& options, std::ostream& out);
 
 }  // namespace vilog::eval
