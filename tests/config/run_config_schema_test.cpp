@@ -217,7 +217,8 @@ TEST_F(RunConfigSchemaTest, ValidPluginParamsAreFilledAndJoinedBack) {
 // bounded to 1 s, shown back in the effective node; on a source or a policy it is the plugin's.
 TEST_F(RunConfigSchemaTest, StampShiftIsAKernelKeyOfASensor) {
   const YAML::Node root = validate(
-      "sensors:\n  imu0: {plugin: imu, rate_hz: 200}\n  cam0: {plugin: camera, stamp_shift_s: -0.012}\n");
+      "sensors:\n  imu0: {plugin: imu, rate_hz: 200}\n"
+      "  cam0: {plugin: camera, stamp_shift_s: -0.012}\n");
   const RunPluginNodes nodes = splitRunConfig(root);
   EXPECT_FALSE(nodes.sensors[0].stamp_shift_s.has_value());
   ASSERT_TRUE(nodes.sensors[1].stamp_shift_s.has_value());
@@ -226,14 +227,17 @@ TEST_F(RunConfigSchemaTest, StampShiftIsAKernelKeyOfASensor) {
   const YAML::Node joined = joinPluginNode(nodes.sensors[1], nodes.sensors[1].params);
   EXPECT_EQ(joined["stamp_shift_s"].Scalar(), "-0.012");
 
-  const ConfigError range = validateError("sensors:\n  cam0:\n    plugin: camera\n    stamp_shift_s: 1.5\n");
+  const ConfigError range =
+      validateError("sensors:\n  cam0:\n    plugin: camera\n    stamp_shift_s: 1.5\n");
   EXPECT_EQ(range.keyPath(), "sensors.cam0.stamp_shift_s");
   EXPECT_EQ(range.location(), file() + ":4");
   EXPECT_EQ(range.expected(), "expected a number in [-1, 1], got 1.5");
-  const ConfigError type = validateError("sensors:\n  cam0: {plugin: camera, stamp_shift_s: soon}\n");
+  const ConfigError type =
+      validateError("sensors:\n  cam0: {plugin: camera, stamp_shift_s: soon}\n");
   EXPECT_EQ(type.keyPath(), "sensors.cam0.stamp_shift_s");
 
-  const PluginNode source = splitPluginNode(YAML::Load("{plugin: sim, stamp_shift_s: 0.1}"), "source", false);
+  const PluginNode source =
+      splitPluginNode(YAML::Load("{plugin: sim, stamp_shift_s: 0.1}"), "source", false);
   EXPECT_TRUE(hasChild(source.params, "stamp_shift_s"));
   EXPECT_FALSE(source.stamp_shift_s.has_value());
 }

@@ -86,11 +86,10 @@ TEST_F(UrbanIgEndToEnd, EvalSeriesRmsIsTheSummarysAteAndAre) {
   ASSERT_EQ(sim_status_, 0) << sim_output_;
   const fs::path series = root_ / "series.csv";
   std::string out;
-  ASSERT_EQ(runVilog("eval " + (root_ / "live" / "trajectory.tum").string() + " " +
-                         (root_ / "data" / "groundtruth.tum").string() + " --series " + series.string(),
-                     &out),
-            0)
-      << out;
+  const std::string args = "eval " + (root_ / "live" / "trajectory.tum").string() + " " +
+                           (root_ / "data" / "groundtruth.tum").string() + " --series " +
+                           series.string();
+  ASSERT_EQ(runVilog(args, &out), 0) << out;
   const std::vector<std::string> lines = vilog::e2e::readLines(series);
   ASSERT_GT(lines.size(), 100u);
   EXPECT_EQ(lines[0], "stamp_s,translation_error_m,rotation_error_deg");

@@ -27,20 +27,20 @@ TEST_P(StartHeading, UrbanIgAlignsAndHoldsItsAccuracy) {
   fs::remove_all(out);
   std::string log;
   const int status = vilog::e2e::runVilog(
-      "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml --set source.duration_s=300" +
-          " --set source.start_heading_deg=" + std::to_string(heading) + " --out " + out.string(),
+      "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
+          " --set source.duration_s=300 --set source.start_heading_deg=" +
+          std::to_string(heading) + " --out " + out.string(),
       &log);
   ASSERT_EQ(status, 0) << log;
   const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
   const YAML::Node calibration = summary["calibration"];
   ASSERT_EQ(calibration["gnss0.heading_aligned"][0].as<int>(), 1) << log;
   // The alignment's yaw is the world's: within a few tenths of a degree of the start heading.
-  EXPECT_NEAR(std::remainder(calibration["gnss0.heading_yaw_deg"][0].as<double>() - heading, 360.0), 0.0, 0.3);
+  const double yaw_deg = calibration["gnss0.heading_yaw_deg"][0].as<double>();
+  EXPECT_NEAR(std::remainder(yaw_deg - heading, 360.0), 0.0, 0.3);
   // The IG goal is 0.10 m / 0.3 deg over 1200 s. 300 s end before the yaw has settled, and
-  // which GNSS noise a heading meets differs (the noise is drawn in ENU): measured ATE 0.021-0.023 m,
-  // ARE 0.19 / 0.12 / 0.15 / 0.48 deg at 0 / 37 / 180 / -100 deg (seeds 2, 3 at 0 deg: 0.27, 0.29;
-  // 1200 s: 0.16 / 0.13 / 0.16 / 0.30 deg). With the noise turned with the world the figures of
-  // every heading are those of 0 deg to the last digit: the estimator itself is heading-blind.
+  // each heading meets another realisation of the GNSS noise (drawn in ENU), so the ARE bound is
+  // looser here; the figures per heading and why they differ are in docs/benchmarks.md.
   EXPECT_LT(summary["ate_m"].as<double>(), 0.10);
   EXPECT_LT(summary["are_deg"].as<double>(), 0.6);
   fs::remove_all(out);

@@ -132,7 +132,8 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path, std::stri
 }
 
 TEST(RunEval, SeriesRmsIsTheAteAndTheAre) {
-  const std::string path = (std::filesystem::temp_directory_path() / "vilog_eval_series.csv").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "vilog_eval_series.csv").string();
   EvalOptions o = v102();
   o.series = path;
   std::ostringstream out;
@@ -145,7 +146,8 @@ TEST(RunEval, SeriesRmsIsTheAteAndTheAre) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].size(), 3u);
     EXPECT_EQ(rows[i][0].size() - rows[i][0].find('.'), 10u) << "nine decimals: " << rows[i][0];
-    if (i > 0) EXPECT_LE(std::stod(rows[i - 1][0]), std::stod(rows[i][0]));  // V102.txt repeats 4 stamps
+    // Non-decreasing: V102.txt repeats 4 stamps.
+    if (i > 0) EXPECT_LE(std::stod(rows[i - 1][0]), std::stod(rows[i][0]));
     sst += std::pow(std::stod(rows[i][1]), 2);
     ssr += std::pow(std::stod(rows[i][2]), 2);
   }

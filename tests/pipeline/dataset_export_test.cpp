@@ -72,19 +72,22 @@ TEST(DatasetExport, FolderReadsBackExactlyWhatTheSimulatorYields) {
 TEST(DatasetExport, StampShiftsAreNotWrittenIntoTheDataSet) {
   ScratchDir dir("export_shift");
   std::string shifted = simConfig();
-  shifted.replace(shifted.find("cam0: {plugin: camera}"), 22, "cam0: {plugin: camera, stamp_shift_s: -0.012}");
-  shifted.replace(shifted.find("gnss0: {plugin: gnss}"), 21, "gnss0: {plugin: gnss, stamp_shift_s: 0.3}");
+  shifted.replace(shifted.find("cam0: {plugin: camera}"), 22,
+                  "cam0: {plugin: camera, stamp_shift_s: -0.012}");
+  shifted.replace(shifted.find("gnss0: {plugin: gnss}"), 21,
+                  "gnss0: {plugin: gnss, stamp_shift_s: 0.3}");
   const std::string data = (dir.path() / "data").string();
   RunAssembly writer_run =
       assembleRun(dir.write("shifted.yaml", shifted), {}, data, AssemblyScope::kSourceOnly);
   ASSERT_TRUE(writer_run.sensors[3].node.stamp_shift_s.has_value());
   exportDataset(writer_run, data, {});
 
-  RunAssembly live = assembleRun(dir.write("sim.yaml", simConfig()), {}, "", AssemblyScope::kSourceOnly);
+  RunAssembly live =
+      assembleRun(dir.write("sim.yaml", simConfig()), {}, "", AssemblyScope::kSourceOnly);
   openSource(live);
-  RunAssembly replay = assembleRun(
-      dir.write("folder.yaml", "source: {plugin: folder, path: data}\n" + std::string(kSensors)), {}, "",
-      AssemblyScope::kSourceOnly);
+  const std::string folder =
+      dir.write("folder.yaml", "source: {plugin: folder, path: data}\n" + std::string(kSensors));
+  RunAssembly replay = assembleRun(folder, {}, "", AssemblyScope::kSourceOnly);
   openSource(replay);
   EXPECT_EQ(digestOf(live).value(), digestOf(replay).value());
 }

@@ -82,7 +82,8 @@ TEST(StampShift, TiesKeepSourceOrderAndNothingWaitsLongerThanTheShiftSpread) {
   shifter.push({"cam0", FeatureFrame{ms(0.0)}});
   while (shifter.pop(m)) out.push_back(m);
   EXPECT_EQ(out.size(), 1u) << "the IMU sample at 0 cannot be overtaken: min shift is 0";
-  EXPECT_EQ(shifter.buffered(), 1u) << "the camera frame at 5 ms can be overtaken until the source reaches 5 ms";
+  // The camera frame, now at 5 ms, can be overtaken until the source reaches 5 ms.
+  EXPECT_EQ(shifter.buffered(), 1u);
   shifter.push({"imu0", ImuSample{ms(5.0)}});
   while (shifter.pop(m)) out.push_back(m);
   ASSERT_EQ(out.size(), 3u);

@@ -53,9 +53,10 @@ struct PluginNode {
 };
 
 /// Splits `node` (a map) into a PluginNode. `topic` and `stamp_shift_s` are kernel keys only
-/// when `is_sensor`; for a source or a policy they stay with the plugin's parameters. Throws ConfigError (without a
-/// location) when the node is not a map or `plugin` is missing, empty or not a string; use it on
-/// the root validateRunConfig returned, where the defaults of `plugin` are filled in.
+/// when `is_sensor`; for a source or a policy they stay with the plugin's parameters. Throws
+/// ConfigError (without a location) when the node is not a map or `plugin` is missing, empty or
+/// not a string; use it on the root validateRunConfig returned, where the defaults of `plugin`
+/// are filled in.
 PluginNode splitPluginNode(const YAML::Node& node, const std::string& path, bool is_sensor);
 
 /// The plugin nodes of a validated run config: its source, its policy, its sensors in the

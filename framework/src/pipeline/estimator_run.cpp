@@ -97,7 +97,9 @@ EstimatorTotals EstimatorRun::execute() {
   // never sees it), the stream kept in stamp order.
   std::map<std::string, Timestamp> shifts;
   for (const SensorInstance& sensor : run_.sensors) {
-    if (sensor.node.stamp_shift_s) shifts[sensor.node.instance] = fromSeconds(*sensor.node.stamp_shift_s);
+    if (sensor.node.stamp_shift_s) {
+      shifts[sensor.node.instance] = fromSeconds(*sensor.node.stamp_shift_s);
+    }
   }
   StampShifter shifter(shifts);
   bool source_done = false;
