@@ -45,8 +45,8 @@ double rel(const SimSource& s, Timestamp t) { return toSeconds(t - fromSeconds(1
 
 // RK4 dead reckoning over [t0, t0 + 10 s] from the true initial state, steps of two IMU periods
 // with the middle sample as the midpoint.
-double deadReckoningError(const std::string& scenario, double t0) {
-  auto source = makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(t0 + 11) + ", noise: false}",
+double deadReckoningError(const std::string& scenario, double t0, const std::string& more = "") {
+  auto source = makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(t0 + 11) + ", noise: false" + more + "}",
                            {{"imu0", "imu"}});
   std::vector<ImuSample> imu;
   for (const auto& m : drain(*source)) imu.push_back(std::get<ImuSample>(m.data));
@@ -89,23 +89,39 @@ double deadReckoningError(const std::string& scenario, double t0) {
 
 TEST(SimImu, UrbanReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("urban", 35.0), 0.01); }
 TEST(SimImu, MavReadingsIntegrateBackOntoTrajectory) { EXPECT_LT(deadReckoningError("mav", 20.0), 0.01); }
+TEST(SimImu, MavWithAttitudeSweepsIntegratesBackOntoTrajectory) {
+  EXPECT_LT(deadReckoningError("mav", 20.0, ", mav: {attitude_sweep_deg: 20}"), 0.01);
+  EXPECT_LT(deadReckoningError("mav", 61.0, ", mav: {attitude_sweep_deg: 20}"), 0.01);
+}
 
-// Both scenarios start truly at rest (no rotation either: the IMU's static initialisation
-// takes the mean gyro there for its bias; the mav once yawed at 3.4 deg/s on the ground).
-TEST(SimImu, StaticStartReadsGravityOnUpAxis) {
-  for (const char* scenario : {"urban", "mav"}) {
-    auto source = makeSource(std::string("{scenario: ") + scenario + ", duration_s: 2.5, noise: false}",
-                             {{"imu0", "imu"}});
-    std::size_t readings = 0;
-    for (const auto& m : drain(*source)) {
-      const auto& s = std::get<ImuSample>(m.data);
-      const Eigen::Vector3d up_b = source->scenario().trajectory.at(rel(*source, s.stamp)).R_w_b.transpose() * Eigen::Vector3d::UnitZ();
-      EXPECT_NEAR((s.accel_b - kGravity * up_b).norm(), 0.0, 1e-9) << scenario;
-      EXPECT_NEAR(s.gyro_b.norm(), 0.0, 1e-12) << scenario;
-      EXPECT_LT(up_b.z(), -0.99) << scenario;  // front-right-down body: up is −z
-      ++readings;
+// mav.attitude_sweep_deg: in cruise (15-130 s) roll and pitch sweep ±20° on top of the
+// thrust's tilt (≤ 6° without; only the take-off transition tilts more, ~27° for a moment), so
+// every axis of an extrinsic is excited; the ground phases stay exactly still.
+TEST(SimScenario, MavAttitudeSweepsTiltRollAndPitch) {
+  for (const double sweep : {0.0, 20.0}) {
+    auto source = makeSource("{scenario: mav, start_heading_deg: 0, mav: {attitude_sweep_deg: " + std::to_string(sweep) + "}}", {});
+    const Trajectory& traj = source->scenario().trajectory;
+    const Eigen::Matrix3d R_v_b = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    double roll_max = 0.0, pitch_max = 0.0, roll_ss = 0.0, pitch_ss = 0.0;
+    int n = 0;
+    for (double t = 15.0; t <= 130.0; t += 0.05, ++n) {
+      const Eigen::Vector3d ypr = so3::yawPitchRoll(traj.at(t).R_w_b * R_v_b.transpose()) * 180.0 / M_PI;
+      pitch_max = std::max(pitch_max, std::fabs(ypr[1]));
+      roll_max = std::max(roll_max, std::fabs(ypr[2]));
+      pitch_ss += ypr[1] * ypr[1];
+      roll_ss += ypr[2] * ypr[2];
     }
-    EXPECT_GT(readings, 400u) << scenario;
+    if (sweep == 0.0) {
+      EXPECT_LT(std::max(roll_max, pitch_max), 6.0);
+    } else {
+      EXPECT_GT(roll_max, 20.0);
+      EXPECT_GT(pitch_max, 20.0);
+      EXPECT_LT(std::max(roll_max, pitch_max), 30.0);
+      EXPECT_GT(std::sqrt(roll_ss / n), 12.0) << "sustained, not a moment";
+      EXPECT_GT(std::sqrt(pitch_ss / n), 12.0);
+    }
+    EXPECT_EQ((traj.at(0.0).p_w_b - traj.at(2.9).p_w_b).norm(), 0.0);
+    EXPECT_EQ(traj.at(2.9).omega_b.norm(), 0.0);
   }
 }
 
@@ -209,7 +225,7 @@ TEST(SimGnss, FixAtTruthMinusLeverArmLiesOnTrajectory) {
 }
 
 TEST(SimGnss, MultipathOutlierShareIsAboutOnePercent) {
-  auto source = makeSource("{scenario: urban, duration_s: 1200, gnss: {rate_hz: 10, outages: [[100, 130]]}}",
+  auto source = makeSource("{scenario: urban, duration_s: 1200, truth: {gnss0: {rate_hz: 10}}, gnss: {outages: [[100, 130]]}}",
                            {{"gnss0", "gnss"}});
   const auto all = drain(*source);
   auto* gen = dynamic_cast<GnssGenerator*>(source->generator(0));
@@ -268,6 +284,53 @@ TEST(SimSource, RejectsSensorItCannotSimulate) {
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.keyPath(), "sensors.radar0.plugin");
+  }
+}
+
+// What a sensor is comes from source.truth.<name>, never from the sensor's node (the
+// estimator's guess): a node that says 50 Hz and other intrinsics changes nothing.
+TEST(SimSource, TruthNotTheSensorNodeSetsRatesAndIntrinsics) {
+  SimSource source;
+  source.configure(YAML::Load("{scenario: urban, duration_s: 2, truth: {imu0: {rate_hz: 100}, "
+                              "cam0: {rate_hz: 5, intrinsics: {fx: 500, fy: 500, cx: 320, cy: 240, "
+                              "width: 640, height: 480, distortion: [0, 0, 0, 0]}}}}"),
+                   PluginContext{"source", "source", "", nullptr});
+  SourceContext context;
+  context.sensors.push_back(SensorRequest{"imu0", "imu", "", YAML::Load("{rate_hz: 50}")});
+  context.sensors.push_back(SensorRequest{
+      "cam0", "camera", "", YAML::Load("{rate_hz: 50, intrinsics: {width: 1600, height: 1200}}")});
+  source.open(context);
+  std::map<std::string, int> count;
+  Measurement m;
+  while (source.next(m)) {
+    ++count[m.sensor];
+    if (m.sensor == "cam0") {
+      EXPECT_EQ(std::get<FeatureFrame>(m.data).width, 640);
+      EXPECT_EQ(std::get<FeatureFrame>(m.data).height, 480);
+    }
+  }
+  EXPECT_EQ(count["imu0"], 201);
+  EXPECT_EQ(count["cam0"], 11);
+}
+
+TEST(SimSource, TruthKeyOfAnotherKindOfSensorIsAnError) {
+  for (const auto& [truth, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{lidar0: {T_b_c: {p: [0, 0, 0]}}}", "source.truth.lidar0.T_b_c"},
+           {"{imu0: {dt_s: 0.01}}", "source.truth.imu0.dt_s"},
+           {"{gnss0: {intrinsics: {fx: 1}}}", "source.truth.gnss0.intrinsics"}}) {
+    SimSource source;
+    source.configure(YAML::Load("{duration_s: 2, truth: " + truth + "}"),
+                     PluginContext{"source", "source", "", nullptr});
+    SourceContext context;
+    for (const char* name : {"imu0", "lidar0", "gnss0"}) {
+      context.sensors.push_back(SensorRequest{name, std::string(name).substr(0, std::string(name).size() - 1), "", YAML::Node()});
+    }
+    try {
+      source.open(context);
+      ADD_FAILURE() << "expected a ConfigError for " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.keyPath(), key);
+    }
   }
 }
 
@@ -351,6 +414,71 @@ TEST(SimScenario, UrbanFollowsStreet00AndStartsStatic) {
   // Body front-right-down: level with heading ψ, R_w_b = Rz(ψ) diag(1, −1, −1).
   const Eigen::Matrix3d R = x0.R_w_b;
   EXPECT_NEAR((R * Eigen::Vector3d::UnitZ()).z(), -1.0, 1e-3);
+}
+
+// start_heading_deg turns the world and the trajectory together about the start: what the
+// sensors see in their own frames (IMU, camera features, LiDAR points) does not change, the
+// ground truth turns about the start, which keeps its position.
+TEST(SimScenario, StartHeadingTurnsWorldAndTrajectoryTogether) {
+  for (const std::string scenario : {"urban", "mav"}) {
+    const double duration = scenario == "urban" ? 36.0 : 12.0;
+    const Sensors sensors{{"imu0", "imu"}, {"cam0", "camera"}, {"lidar0", "lidar"}};
+    auto make = [&](double heading) {
+      return makeSource("{scenario: " + scenario + ", duration_s: " + std::to_string(duration) +
+                            ", noise: false, lidar: {columns: 256}, start_heading_deg: " +
+                            std::to_string(heading) + "}",
+                        sensors);
+    };
+    auto level = make(0.0);
+    const auto reference = drain(*level);
+    for (const double heading : {37.0, 180.0, -100.0}) {
+      auto turned = make(heading);
+      const auto data = drain(*turned);
+      ASSERT_EQ(data.size(), reference.size()) << scenario << " " << heading;
+      const Pose start = turned->scenario().trajectory.poseAt(0.0);
+      const Eigen::Vector3d forward = start.q * Eigen::Vector3d::UnitX();
+      EXPECT_NEAR(std::remainder(std::atan2(forward.y(), forward.x()) - heading * M_PI / 180.0, 2 * M_PI), 0.0, 1e-12);
+      EXPECT_LT((start.p - level->scenario().trajectory.poseAt(0.0).p).norm(), 1e-12);
+      const Eigen::Matrix3d Rz = Eigen::AngleAxisd(heading * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      for (double t = 0.0; t < duration; t += 0.5) {
+        const Pose a = level->scenario().trajectory.poseAt(t), b = turned->scenario().trajectory.poseAt(t);
+        EXPECT_LT((b.p - start.p - Rz * (a.p - start.p)).norm(), 1e-9);
+        EXPECT_LT(Eigen::AngleAxisd(b.q.toRotationMatrix().transpose() * Rz * a.q.toRotationMatrix()).angle(), 1e-9);
+      }
+      double imu = 0.0, pixels = 0.0, points = 0.0;
+      std::size_t lidar_points = 0, moved_points = 0;
+      for (std::size_t i = 0; i < data.size(); ++i) {
+        ASSERT_EQ(data[i].sensor, reference[i].sensor);
+        ASSERT_EQ(stampOf(data[i].data), stampOf(reference[i].data));
+        if (const auto* x = std::get_if<ImuSample>(&data[i].data)) {
+          const auto& y = std::get<ImuSample>(reference[i].data);
+          imu = std::max({imu, (x->gyro_b - y.gyro_b).norm(), (x->accel_b - y.accel_b).norm()});
+        } else if (const auto* f = std::get_if<FeatureFrame>(&data[i].data)) {
+          const auto& g = std::get<FeatureFrame>(reference[i].data);
+          ASSERT_EQ(f->features.size(), g.features.size());
+          for (std::size_t k = 0; k < f->features.size(); ++k) {
+            ASSERT_EQ(f->features[k].id, g.features[k].id);
+            pixels = std::max(pixels, (f->features[k].uv - g.features[k].uv).norm());
+          }
+        } else {
+          const auto& c = std::get<PointCloud>(data[i].data);
+          const auto& d = std::get<PointCloud>(reference[i].data);
+          ASSERT_EQ(c.points.size(), d.points.size());
+          for (std::size_t k = 0; k < c.points.size(); ++k) {
+            const double e = Eigen::Vector3d(c.points[k].x - d.points[k].x, c.points[k].y - d.points[k].y,
+                                             c.points[k].z - d.points[k].z).norm();
+            points = std::max(points, e);
+            moved_points += e > 1e-4;
+            ++lidar_points;
+          }
+        }
+      }
+      EXPECT_LT(imu, 1e-9) << scenario << " " << heading;
+      EXPECT_LT(pixels, 1e-6) << scenario << " " << heading;
+      EXPECT_GT(lidar_points, 100000u);
+      EXPECT_EQ(moved_points, 0u) << scenario << " " << heading << ": worst " << points << " m";
+    }
+  }
 }
 
 TEST(SimScenario, FileTrajectoryFromTumAndEuroc) {
