@@ -60,6 +60,12 @@ void turnToStartHeading(Scenario& scenario, double heading) {
   const Eigen::Vector2d pivot = start.p.head<2>();
   scenario.trajectory = scenario.trajectory.rotatedAbout(pivot, angle);
   scenario.world.rotateAbout(pivot, angle);
+  // The corridor's centreline turns with its walls (its times stay: the drive is the same).
+  if (scenario.corridor.present) {
+    const Eigen::Rotation2Dd R(angle);
+    scenario.corridor.a = pivot + R * (scenario.corridor.a - pivot);
+    scenario.corridor.b = pivot + R * (scenario.corridor.b - pivot);
+  }
 }
 
 std::string readFile(const std::string& path) {

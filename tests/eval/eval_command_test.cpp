@@ -147,7 +147,9 @@ TEST(RunEval, SeriesRmsIsTheAteAndTheAre) {
     ASSERT_EQ(rows[i].size(), 3u);
     EXPECT_EQ(rows[i][0].size() - rows[i][0].find('.'), 10u) << "nine decimals: " << rows[i][0];
     // Non-decreasing: V102.txt repeats 4 stamps.
-    if (i > 0) EXPECT_LE(std::stod(rows[i - 1][0]), std::stod(rows[i][0]));
+    if (i > 0) {
+      EXPECT_LE(std::stod(rows[i - 1][0]), std::stod(rows[i][0]));
+    }
     sst += std::pow(std::stod(rows[i][1]), 2);
     ssr += std::pow(std::stod(rows[i][2]), 2);
   }

@@ -93,9 +93,9 @@ struct RunSetup {
       if (stampOf(m) == seconds(1.7)) throw std::runtime_error("receiver on fire");
       gnss->context().graph->requestNavState(stampOf(m), seconds(0.01));
     };
-    run.sensors.push_back({PluginNode{"test_imu", "", YAML::Node(), "sensors.imu0", "imu0"}, imu});
+    run.sensors.push_back({PluginNode{"test_imu", "", YAML::Node(), "sensors.imu0", "imu0", std::nullopt}, imu});
     run.sensors.push_back(
-        {PluginNode{"test_gnss", "", YAML::Node(), "sensors.gnss0", "gnss0"}, gnss});
+        {PluginNode{"test_gnss", "", YAML::Node(), "sensors.gnss0", "gnss0", std::nullopt}, gnss});
   }
   RunAssembly run;
   std::shared_ptr<VectorSource> source;
@@ -217,7 +217,9 @@ TEST(EstimatorRun, StampShiftMovesExactlyThatSensorsStampsAndKeepsOrder) {
   }
   std::vector<Timestamp> imu, gnss;
   for (std::size_t i = 0; i < seen.size(); ++i) {
-    if (i > 0) ASSERT_LE(seen[i - 1].second, seen[i].second) << i;
+    if (i > 0) {
+      ASSERT_LE(seen[i - 1].second, seen[i].second) << i;
+    }
     (seen[i].first == "imu0" ? imu : gnss).push_back(seen[i].second);
   }
   std::vector<Timestamp> imu_source, gnss_source;

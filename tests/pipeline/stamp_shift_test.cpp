@@ -79,7 +79,9 @@ TEST(StampShift, TiesKeepSourceOrderAndNothingWaitsLongerThanTheShiftSpread) {
   std::vector<Measurement> out;
   Measurement m;
   shifter.push({"imu0", ImuSample{ms(0.0)}});
-  shifter.push({"cam0", FeatureFrame{ms(0.0)}});
+  FeatureFrame frame;
+  frame.stamp = ms(0.0);
+  shifter.push({"cam0", frame});
   while (shifter.pop(m)) out.push_back(m);
   EXPECT_EQ(out.size(), 1u) << "the IMU sample at 0 cannot be overtaken: min shift is 0";
   // The camera frame, now at 5 ms, can be overtaken until the source reaches 5 ms.

@@ -520,7 +520,9 @@ TEST(SimCorridor, StretchIsStraightWallsOnlyAndDriven) {
   for (const char* seed : {"1", "2", "3"}) {
     SCOPED_TRACE(std::string("seed ") + seed);
     SimSource source;
-    source.configure(YAML::Load(std::string("{scenario: urban, corridor: true, seed: ") + seed + "}"),
+    // At heading 0 the streets and walls are axis-aligned boxes, which the checks below measure
+    // (other headings turn the same world: SimSource's start-heading tests).
+    source.configure(YAML::Load(std::string("{scenario: urban, corridor: true, start_heading_deg: 0, seed: ") + seed + "}"),
                      PluginContext{"source", "source", "", nullptr});
     source.open(SourceContext{});
     const Scenario& sc = source.scenario();
@@ -643,7 +645,8 @@ TEST(SimFaults, FolderReadsTheSameDataWithTheListsDeleted) {
 // a loss removed is listed, and none of them is in the stream.
 TEST(SimFaults, GnssAndImuListsMatchTheirStreams) {
   const SimRun r = simulate(
-      "{scenario: urban, duration_s: 300, gnss: {rate_hz: 10, outlier_rate: 0.05, outages: [[100, 130]],"
+      "{scenario: urban, duration_s: 300, truth: {gnss0: {rate_hz: 10}},"
+      " gnss: {outlier_rate: 0.05, outages: [[100, 130]],"
       " loss: [[200, 210]]}, imu: {loss: [[50, 51]]}}",
       {{"imu0", "imu"}, {"gnss0", "gnss"}}, "gnss");
   std::map<std::string, std::set<Timestamp>> emitted;
@@ -711,7 +714,7 @@ TEST(SimFaults, EveryKindOffGivesTheBytesOfBefore) {
   const fs::path file = fs::temp_directory_path() / "vilog_sim_faults_off.bin";
   const std::string off =
       "\"faults: {camera: {track_jump_rate: 0, track_switch_rate: 0, trigger_jitter_s: 0, velocity_noise_px_s: 0},"
-      " lidar: {spurious_rate: 0}}, corridor: false\"";
+      " lidar: {spurious_rate: 0}}, corridor: false, start_heading_deg: 0\"";
   ASSERT_EQ(std::system((std::string(SIM_STREAM_DUMP) + " " + file.string() + " 7 12 " + off).c_str()), 0);
   FILE* pipe = popen(("sha256sum " + file.string()).c_str(), "r");
   char buf[128] = {0};
@@ -739,6 +742,32 @@ TEST(SimFaults, BadFaultParametersNameTheirKey) {
       EXPECT_EQ(e.keyPath(), key);
     }
   }
+}
+
+}  // namespace
+}  // namespace vilog::sim
+
+namespace vilog::sim {
+namespace {
+
+// The corridor turns with the world at another start heading: the drive between its entry and
+// exit times stays on its stretch.
+TEST(SimCorridor, TurnsWithTheStartHeading) {
+  SimSource source;
+  source.configure(YAML::Load("{scenario: urban, corridor: true, start_heading_deg: 37, seed: 1}"),
+                   PluginContext{"source", "source", "", nullptr});
+  source.open(SourceContext{});
+  const Scenario& sc = source.scenario();
+  const Corridor& c = sc.corridor;
+  ASSERT_TRUE(c.present);
+  const LidarSetup lidar;
+  int inside = 0;
+  for (double t = c.t_enter_s + 1.0; t < c.t_exit_s - 1.0; t += 2.0) {
+    const Eigen::Vector2d xy = (sc.trajectory.poseAt(t) * lidar.T_b_l).p.head<2>();
+    EXPECT_TRUE(c.inStretch(xy)) << "t = " << t;
+    ++inside;
+  }
+  EXPECT_GT(inside, 50);
 }
 
 }  // namespace
