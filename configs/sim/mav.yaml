@@ -70,4 +70,8 @@ sensors:
     lever_arm: [0.02, -0.05, -0.345]   # the truth + (2, 2, 2) cm
     estimate_lever_arm: true
     origin: { lat_deg: 1.3430, lon_deg: 103.6800, h_m: 15.0 }   # = source.origin
+    # The courtyard flight spans 17-25 m horizontally, depending on the seed: the default 20 m of
+    # track before the heading alignment (a ground vehicle's) is never reached on some seeds
+    # (seeds 2 and 3 stayed IMU-only at 17.4 m); 10 m make the yaw observable to ~0.3 deg here.
+    heading_min_track_m: 10
 output: { dir: out/sim_mav }
