@@ -9,13 +9,6 @@
 namespace vilog::sim {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 YAML::Node child(const YAML::Node& node, const std::string& key) {
   if (!node || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& c = node;
@@ -133,43 +126,43 @@ ParamSpec faultParameters() {
             ParamSpec::real("track_jump_rate",
                             "share of the features of grid frames that jump for that frame to "
                             "another landmark's pixel")
-                .withDefault(num(c.track_jump_rate))
+                .withDefault(numberText(c.track_jump_rate))
                 .range(0, 1),
             ParamSpec::real("track_switch_rate",
                             "share that jump and follow the other landmark for the rest of the track")
-                .withDefault(num(c.track_switch_rate))
+                .withDefault(numberText(c.track_switch_rate))
                 .range(0, 1),
             ParamSpec::real("jump_min_px", "a wrong feature is at least this far from its true pixel")
-                .withDefault(num(c.jump_min_px))
+                .withDefault(numberText(c.jump_min_px))
                 .range(0, 1e4)
                 .unit("px"),
             ParamSpec::real("jump_max_px", "a track's jump goes at most this far when a landmark is there")
-                .withDefault(num(c.jump_max_px))
+                .withDefault(numberText(c.jump_max_px))
                 .range(0, 1e4)
                 .unit("px"),
             ParamSpec::real("wrong_frame_rate",
                             "share of grid frames in which wrong_frame_share of the tracks are wrong")
-                .withDefault(num(c.wrong_frame_rate))
+                .withDefault(numberText(c.wrong_frame_rate))
                 .range(0, 1),
             ParamSpec::real("wrong_frame_share", "share of a wrong frame's tracks that are wrong (rounded up)")
-                .withDefault(num(c.wrong_frame_share))
+                .withDefault(numberText(c.wrong_frame_share))
                 .range(0.6, 1),
             ParamSpec::real("trigger_jitter_s", "σ of each frame's trigger time (0 for time-offset experiments)")
-                .withDefault(num(c.trigger_jitter_s))
+                .withDefault(numberText(c.trigger_jitter_s))
                 .range(0, 0.1)
                 .unit("s"),
             ParamSpec::list("dt_steps", "time-offset steps: from true time t_s on, the camera's offset is dt_s",
                             ParamSpec::vector("step", 2, "[t_s, dt_s]"))
                 .withDefault("[]"),
             ParamSpec::real("velocity_noise_px_s", "σ per axis of the pixel velocities")
-                .withDefault(num(c.velocity_noise_px_s))
+                .withDefault(numberText(c.velocity_noise_px_s))
                 .range(0, 1e4)
                 .unit("px/s")}),
        ParamSpec::map(
            "lidar", "every simulated LiDAR",
            {ParamSpec::real("spurious_rate",
                             "share of returns replaced by a random range in [min_range_m, max_range_m]")
-                .withDefault(num(l.spurious_rate))
+                .withDefault(numberText(l.spurious_rate))
                 .range(0, 1),
             ParamSpec::list(
                 "moving_objects", "boxes crossing in front of the vehicle (seen by the LiDAR only)",
@@ -179,17 +172,17 @@ ParamSpec faultParameters() {
                          .required()
                          .range(0, 1e6)
                          .unit("s"),
-                     ParamSpec::real("speed_mps", "").withDefault(num(m.speed_mps)).greaterThan(0).unit("m/s"),
+                     ParamSpec::real("speed_mps", "").withDefault(numberText(m.speed_mps)).greaterThan(0).unit("m/s"),
                      ParamSpec::real("ahead_m", "crossing point ahead of the vehicle at t_s")
-                         .withDefault(num(m.ahead_m))
+                         .withDefault(numberText(m.ahead_m))
                          .range(0, 1e3)
                          .unit("m"),
                      ParamSpec::real("crossing_m", "length of its path, centred on the crossing point")
-                         .withDefault(num(m.crossing_m))
+                         .withDefault(numberText(m.crossing_m))
                          .greaterThan(0)
                          .unit("m"),
                      ParamSpec::vector("size_m", 3, "along its motion, across, height")
-                         .withDefault("[" + num(m.size_m.x()) + ", " + num(m.size_m.y()) + ", " + num(m.size_m.z()) +
+                         .withDefault("[" + numberText(m.size_m.x()) + ", " + numberText(m.size_m.y()) + ", " + numberText(m.size_m.z()) +
                                       "]")
                          .unit("m")}))
                 .withDefault("[]")})});

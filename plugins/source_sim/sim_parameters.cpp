@@ -3,16 +3,10 @@
 
 #include "fault_setup.h"
 #include "sim_source.h"
+#include "yaml_read.h"
 
 namespace vilog::sim {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 ParamSpec intervals(const std::string& name, const std::string& doc) {
   return ParamSpec::list(name, doc + " ([[t0_s, t1_s], ...], s since the start, true time)",
@@ -48,7 +42,7 @@ ParamSchema SimSource::parameters() const {
       ParamSpec::real("start_heading_deg",
                       "urban, mav: the body's forward axis at the start, from east towards north; world and "
                       "trajectory turn together about the start position (file: the recorded heading)")
-          .withDefault(num(kDefaultStartHeadingDeg))
+          .withDefault(numberText(kDefaultStartHeadingDeg))
           .range(-360, 360)
           .unit("deg"),
       ParamSpec::map("mav", "the mav scenario's options",
@@ -59,17 +53,17 @@ ParamSchema SimSource::parameters() const {
                           .range(0, 30)
                           .unit("deg")}),
       ParamSpec::map("origin", "geodetic origin of the ENU world frame",
-                     {ParamSpec::real("lat_deg", "latitude").withDefault(num(origin.lat_deg)).range(-90, 90).unit("deg"),
-                      ParamSpec::real("lon_deg", "longitude").withDefault(num(origin.lon_deg)).range(-180, 180).unit("deg"),
-                      ParamSpec::real("h_m", "ellipsoidal height").withDefault(num(origin.h_m)).unit("m")}),
+                     {ParamSpec::real("lat_deg", "latitude").withDefault(numberText(origin.lat_deg)).range(-90, 90).unit("deg"),
+                      ParamSpec::real("lon_deg", "longitude").withDefault(numberText(origin.lon_deg)).range(-180, 180).unit("deg"),
+                      ParamSpec::real("h_m", "ellipsoidal height").withDefault(numberText(origin.h_m)).unit("m")}),
       ParamSpec::dict(
           "truth",
           "the truth of each sensor (by sensor name): what is simulated, never the estimator's "
           "sensors.<name> guesses; a key a sensor of that kind has not is an error",
           ParamSpec::map("sensor", "true calibration, rate and intrinsics",
-                         {ParamSpec::real("rate_hz", "every kind: rate (defaults: imu " + num(imu.rate_hz) + ", camera " +
-                                                         num(cam.rate_hz) + ", lidar " + num(lidar.rate_hz) + ", gnss " +
-                                                         num(gnss.rate_hz) + ")")
+                         {ParamSpec::real("rate_hz", "every kind: rate (defaults: imu " + numberText(imu.rate_hz) + ", camera " +
+                                                         numberText(cam.rate_hz) + ", lidar " + numberText(lidar.rate_hz) + ", gnss " +
+                                                         numberText(gnss.rate_hz) + ")")
                               .greaterThan(0)
                               .unit("Hz"),
                           ParamSpec::map("intrinsics", "camera: pinhole + radial-tangential (default the i2Nav-Robot left camera)",
@@ -88,40 +82,40 @@ ParamSchema SimSource::parameters() const {
           .withDefault("{}"),
       ParamSpec::map(
           "imu", "IMU model (ADIS16465 datasheet defaults; rate: source.truth.<name>)",
-          {ParamSpec::real("gyro_noise_density", "").withDefault(num(imu.gyro_noise_density)).range(0, 1).unit("rad/s/sqrt(Hz)"),
-           ParamSpec::real("accel_noise_density", "").withDefault(num(imu.accel_noise_density)).range(0, 10).unit("m/s^2/sqrt(Hz)"),
-           ParamSpec::real("gyro_bias_rw", "").withDefault(num(imu.gyro_bias_rw)).range(0, 1).unit("rad/s^2/sqrt(Hz)"),
-           ParamSpec::real("accel_bias_rw", "").withDefault(num(imu.accel_bias_rw)).range(0, 1).unit("m/s^3/sqrt(Hz)"),
-           ParamSpec::real("gyro_bias_sigma", "turn-on bias σ").withDefault(num(imu.gyro_bias_sigma)).range(0, 1).unit("rad/s"),
-           ParamSpec::real("accel_bias_sigma", "turn-on bias σ").withDefault(num(imu.accel_bias_sigma)).range(0, 10).unit("m/s^2"),
+          {ParamSpec::real("gyro_noise_density", "").withDefault(numberText(imu.gyro_noise_density)).range(0, 1).unit("rad/s/sqrt(Hz)"),
+           ParamSpec::real("accel_noise_density", "").withDefault(numberText(imu.accel_noise_density)).range(0, 10).unit("m/s^2/sqrt(Hz)"),
+           ParamSpec::real("gyro_bias_rw", "").withDefault(numberText(imu.gyro_bias_rw)).range(0, 1).unit("rad/s^2/sqrt(Hz)"),
+           ParamSpec::real("accel_bias_rw", "").withDefault(numberText(imu.accel_bias_rw)).range(0, 1).unit("m/s^3/sqrt(Hz)"),
+           ParamSpec::real("gyro_bias_sigma", "turn-on bias σ").withDefault(numberText(imu.gyro_bias_sigma)).range(0, 1).unit("rad/s"),
+           ParamSpec::real("accel_bias_sigma", "turn-on bias σ").withDefault(numberText(imu.accel_bias_sigma)).range(0, 10).unit("m/s^2"),
            intervals("loss", "no IMU samples")}),
       ParamSpec::map(
           "camera", "camera and tracker model (rate, intrinsics: source.truth.<name>)",
-          {ParamSpec::real("pixel_noise_px", "σ per axis").withDefault(num(cam.pixel_noise_px)).range(0, 100).unit("px"),
-           ParamSpec::real("min_range_m", "").withDefault(num(cam.min_range_m)).range(0, 1e3).unit("m"),
-           ParamSpec::real("max_range_m", "").withDefault(num(cam.max_range_m)).greaterThan(0).unit("m"),
+          {ParamSpec::real("pixel_noise_px", "σ per axis").withDefault(numberText(cam.pixel_noise_px)).range(0, 100).unit("px"),
+           ParamSpec::real("min_range_m", "").withDefault(numberText(cam.min_range_m)).range(0, 1e3).unit("m"),
+           ParamSpec::real("max_range_m", "").withDefault(numberText(cam.max_range_m)).greaterThan(0).unit("m"),
            ParamSpec::integer("max_features", "features a frame at most").withDefault(std::to_string(cam.max_features)).range(1, 100000),
-           ParamSpec::real("mean_track_length", "mean KLT track length").withDefault(num(cam.mean_track_length)).range(1, 1e6).unit("frames"),
-           ParamSpec::real("min_distance_px", "between detections").withDefault(num(cam.min_distance_px)).range(0, 1e4).unit("px"),
+           ParamSpec::real("mean_track_length", "mean KLT track length").withDefault(numberText(cam.mean_track_length)).range(1, 1e6).unit("frames"),
+           ParamSpec::real("min_distance_px", "between detections").withDefault(numberText(cam.min_distance_px)).range(0, 1e4).unit("px"),
            intervals("darkness", "frames without features"), intervals("loss", "no frames")}),
       ParamSpec::map(
           "lidar", "spinning LiDAR model (rate: source.truth.<name>)",
           {ParamSpec::integer("beams", "rings").withDefault(std::to_string(lidar.beams)).range(1, 256),
            ParamSpec::integer("columns", "firings a revolution").withDefault(std::to_string(lidar.columns)).range(1, 65536),
-           ParamSpec::real("fov_up_deg", "").withDefault(num(lidar.fov_up_deg)).range(-90, 90).unit("deg"),
-           ParamSpec::real("fov_down_deg", "").withDefault(num(lidar.fov_down_deg)).range(-90, 90).unit("deg"),
-           ParamSpec::real("min_range_m", "").withDefault(num(lidar.min_range_m)).range(0, 1e3).unit("m"),
-           ParamSpec::real("max_range_m", "").withDefault(num(lidar.max_range_m)).greaterThan(0).unit("m"),
-           ParamSpec::real("range_noise_m", "σ").withDefault(num(lidar.range_noise_m)).range(0, 10).unit("m"),
+           ParamSpec::real("fov_up_deg", "").withDefault(numberText(lidar.fov_up_deg)).range(-90, 90).unit("deg"),
+           ParamSpec::real("fov_down_deg", "").withDefault(numberText(lidar.fov_down_deg)).range(-90, 90).unit("deg"),
+           ParamSpec::real("min_range_m", "").withDefault(numberText(lidar.min_range_m)).range(0, 1e3).unit("m"),
+           ParamSpec::real("max_range_m", "").withDefault(numberText(lidar.max_range_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("range_noise_m", "σ").withDefault(numberText(lidar.range_noise_m)).range(0, 10).unit("m"),
            intervals("loss", "no sweeps")}),
       ParamSpec::map(
           "gnss", "GNSS receiver model (rate: source.truth.<name>)",
-          {ParamSpec::real("phase_s", "fix time after each whole period").withDefault(num(gnss.phase_s)).range(0, 100).unit("s"),
-           ParamSpec::real("sigma_en_m", "σ east, north").withDefault(num(gnss.sigma_en_m)).greaterThan(0).unit("m"),
-           ParamSpec::real("sigma_u_m", "σ up").withDefault(num(gnss.sigma_u_m)).greaterThan(0).unit("m"),
-           ParamSpec::real("outlier_rate", "share of multipath outliers").withDefault(num(gnss.outlier_rate)).range(0, 1),
-           ParamSpec::real("outlier_min_m", "").withDefault(num(gnss.outlier_min_m)).range(0, 1e4).unit("m"),
-           ParamSpec::real("outlier_max_m", "").withDefault(num(gnss.outlier_max_m)).range(0, 1e4).unit("m"),
+          {ParamSpec::real("phase_s", "fix time after each whole period").withDefault(numberText(gnss.phase_s)).range(0, 100).unit("s"),
+           ParamSpec::real("sigma_en_m", "σ east, north").withDefault(numberText(gnss.sigma_en_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("sigma_u_m", "σ up").withDefault(numberText(gnss.sigma_u_m)).greaterThan(0).unit("m"),
+           ParamSpec::real("outlier_rate", "share of multipath outliers").withDefault(numberText(gnss.outlier_rate)).range(0, 1),
+           ParamSpec::real("outlier_min_m", "").withDefault(numberText(gnss.outlier_min_m)).range(0, 1e4).unit("m"),
+           ParamSpec::real("outlier_max_m", "").withDefault(numberText(gnss.outlier_max_m)).range(0, 1e4).unit("m"),
            intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)")}),
       // Issue #10 (faults, corridor): camera and LiDAR faults (fault_setup.cpp), the corridor.
       faultParameters(),

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 #include "vilog/errors.h"
 
@@ -96,6 +97,13 @@ void emitPose(YAML::Emitter& out, const Pose& pose) {
   out << YAML::Key << "q" << YAML::Value << YAML::Flow << YAML::BeginSeq << pose.q.x() << pose.q.y()
       << pose.q.z() << pose.q.w() << YAML::EndSeq;
   out << YAML::EndMap;
+}
+
+std::string numberText(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
 }
 
 }  // namespace vilog::sim

@@ -20,6 +20,10 @@ Intervals readIntervals(const YAML::Node& node, const std::string& key, const st
 /// A pose given as `{p: [x, y, z], q: [x, y, z, w]}` or `{matrix: 4×4 (rows, or 16 numbers)}`.
 Pose readPose(const YAML::Node& node, const std::string& path);
 
+/// A number as YAML text that reads back to the same double (17 significant digits): the
+/// parameter schema's defaults.
+std::string numberText(double v);
+
 /// Writes a pose as `{p: [...], q: [x, y, z, w]}` into an emitter.
 void emitPose(YAML::Emitter& out, const Pose& pose);
 
