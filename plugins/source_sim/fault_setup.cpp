@@ -9,13 +9,6 @@
 namespace vilog::sim {
 namespace {
 
-YAML::Node child(const YAML::Node& node, const std::string& key) {
-  if (!node || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node& c = node;
-  const YAML::Node v = c[key];
-  return (v && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
-}
-
 double rate(const YAML::Node& node, const std::string& key, double fallback, const std::string& path) {
   const double v = readOr<double>(node, key, fallback, path);
   if (!(v >= 0.0 && v <= 1.0)) throw ConfigError(path + "." + key, "a share in [0, 1]");

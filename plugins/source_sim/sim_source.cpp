@@ -19,13 +19,6 @@
 namespace vilog::sim {
 namespace {
 
-YAML::Node child(const YAML::Node& node, const std::string& key) {
-  if (!node || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node& c = node;
-  const YAML::Node v = c[key];
-  return (v && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
-}
-
 std::string resolvePath(const std::string& dir, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute() || dir.empty()) return path;
   return (std::filesystem::path(dir) / path).string();

@@ -99,6 +99,13 @@ void emitPose(YAML::Emitter& out, const Pose& pose) {
   out << YAML::EndMap;
 }
 
+YAML::Node child(const YAML::Node& node, const std::string& key) {
+  if (!node || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& c = node;
+  const YAML::Node v = c[key];
+  return (v && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
+}
+
 std::string numberText(double v) {
   std::ostringstream s;
   s.precision(17);

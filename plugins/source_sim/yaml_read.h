@@ -20,6 +20,10 @@ Intervals readIntervals(const YAML::Node& node, const std::string& key, const st
 /// A pose given as `{p: [x, y, z], q: [x, y, z, w]}` or `{matrix: 4×4 (rows, or 16 numbers)}`.
 Pose readPose(const YAML::Node& node, const std::string& path);
 
+/// `node[key]` by const access, or an undefined node when node is not a map or the key is
+/// absent or null.
+YAML::Node child(const YAML::Node& node, const std::string& key);
+
 /// A number as YAML text that reads back to the same double (17 significant digits): the
 /// parameter schema's defaults.
 std::string numberText(double v);
