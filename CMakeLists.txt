@@ -46,6 +46,8 @@ set(VILOG_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/vilog/plugins)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 
 add_subdirectory(sdk)
+# The conformance kit runs plugins through the kernel: beside it, not in sdk/ (DESIGN.md, layout).
+add_subdirectory(conformance)
 add_subdirectory(framework)
 add_subdirectory(plugins)
 

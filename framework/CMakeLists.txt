@@ -18,8 +18,5 @@ target_link_libraries(vilog_kernel
 target_include_directories(vilog_kernel PUBLIC ${GeographicLib_INCLUDE_DIRS})
 
 add_executable(vilog ${VILOG_APP_SOURCES})
-target_link_libraries(vilog PRIVATE vilog_kernel CLI11::CLI11 vilog_compile_options)
-if(TARGET vilog_conformance)
-  target_link_libraries(vilog PRIVATE vilog_conformance)
-endif()
+target_link_libraries(vilog PRIVATE vilog_kernel vilog_conformance CLI11::CLI11 vilog_compile_options)
 install(TARGETS vilog RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

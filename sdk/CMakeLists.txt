@@ -34,4 +34,3 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/vilogConfigVersion.cmake
   cmake/VilogAddPlugin.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vilog)
-add_subdirectory(conformance)

@@ -24,3 +24,10 @@ vilog_add_plugin(my_policy
   SOURCES src/plugin.cpp
   OBJECTS my_policy_objects
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Its conformance test: vilog's conformance kit (vilog::conformance, installed with the SDK) run
+# on the plugin just built, as `vilog check-plugin` runs it. `ctest` runs it.
+add_executable(my_policy_conformance test/conformance_test.cpp)
+target_link_libraries(my_policy_conformance PRIVATE vilog::conformance)
+enable_testing()
+add_test(NAME my_policy.conformance COMMAND my_policy_conformance $<TARGET_FILE:my_policy>)

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # include_boundaries.sh SOURCE_DIR: fails listing every #include that crosses a boundary.
 # Heavy headers (PCL, OpenCV: ~6 s a translation unit here) stay out of everything widely
-# included: the SDK's headers (public, source and conformance kit) and the kernel's headers.
-# Kernel .cpp files and plugins may include them.
+# included: the SDK's headers (public and source), the conformance kit's and the kernel's.
+# Kernel .cpp files and plugins may include them. The SDK is the bottom floor: nothing under
+# sdk/ includes the kernel or the conformance kit (which runs plugins through the kernel), and
+# the kit's public headers, installed for plugin authors, include nothing of the kernel.
 set -u
 cd "$1" || exit 2
 status=0
@@ -32,13 +34,21 @@ check() {  # check DESCRIPTION PATTERN [--headers] PATHS...
 }
 check "the SDK's public headers include Ceres, PCL or OpenCV" \
   "ceres/|pcl/|opencv2?/" sdk/include
-check "an SDK header (sdk/include, sdk/src, sdk/conformance) includes PCL or OpenCV" \
-  "pcl/|opencv2?/" --headers sdk/include sdk/src sdk/conformance
+check "an SDK or conformance-kit header (sdk/include, sdk/src, conformance) includes PCL or OpenCV" \
+  "pcl/|opencv2?/" --headers sdk/include sdk/src conformance
 check "a kernel header includes PCL or OpenCV (only the kernel's .cpp files may)" \
   "pcl/|opencv2?/" --headers framework/src
+kernel="(config|plugin_host|state|graph|pipeline|output|eval|logging|policy|app)/"
 check "a plugin includes a kernel header (only sdk/include is a plugin's API)" \
-  "(config|plugin_host|state|graph|pipeline|output|eval|logging|app)/" plugins
-check "the kernel includes a plugin's header" \
-  "(policy_|source_|imu/|gnss/|camera/|lidar/).*\\.h" framework/src sdk/src
+  "$kernel" plugins
+kit_internal="vilog/conformance/(factor_checks|factor_set_generator|library_checks|parameter_checks|policy_checks|sensor_checks|source_checks|source_fixture|stream_digest)\\.h"
+check "something under sdk/ includes a kernel header or an internal one of the conformance kit (sdk/ depends on nothing of the kernel)" \
+  "$kernel|$kit_internal" sdk
+check "the SDK (sdk/include, sdk/src) includes the conformance kit (the kit depends on the SDK, not back)" \
+  "vilog/conformance/" sdk/include sdk/src
+check "a public header of the conformance kit (installed) includes a kernel header or an internal one of the kit" \
+  "$kernel|$kit_internal" conformance/include
+check "the kernel or the kit includes a plugin's header" \
+  "(policy_|source_|imu/|gnss/|camera/|lidar/).*\\.h" framework/src sdk/src conformance
 [ $status -eq 0 ] && echo "PASS: include boundaries hold"
 exit $status

@@ -20,7 +20,7 @@ using test::realPlugin;
 // default search path, the build's are).
 CheckPluginOptions optionsWithPath(const fs::path& dir) {
   CheckPluginOptions options;
-  options.search_path = {kernel::SearchDir{dir, kernel::SearchOrigin::kCommandLine}};
+  options.search_path = {dir};
   return options;
 }
 

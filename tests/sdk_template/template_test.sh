@@ -16,6 +16,15 @@ params=$(LD_LIBRARY_PATH="$scratch/prefix/lib" \
   "$scratch/prefix/bin/vilog" plugins --path "$scratch/plugin" --params max_share)
 echo "$params"
 grep -q "share" <<< "$params" || { echo "FAIL: parameter 'share' not shown"; exit 1; }
+# The plugin's own conformance test: the installed kit (libvilog_conformance.so, vilog::conformance).
+"$scratch/plugin/my_policy_conformance" "$scratch/plugin/libmy_policy.so" > "$scratch/conformance.log" \
+  || { cat "$scratch/conformance.log"; echo "FAIL: the template's conformance test"; exit 1; }
+grep -q "PASS  policy.keeps_imu_and_prior" "$scratch/conformance.log" \
+  || { cat "$scratch/conformance.log"; echo "FAIL: the kit did not run the policy checks"; exit 1; }
+# Only the kit's public API is exported: its copy of the kernel stays hidden.
+if nm -D --defined-only "$scratch/prefix/lib/libvilog_conformance.so" | grep -q "vilog6kernel"; then
+  echo "FAIL: libvilog_conformance.so exports kernel symbols"; exit 1
+fi
 # The installed plugins are found from the install's default folder, with no --path.
 installed=$(LD_LIBRARY_PATH="$scratch/prefix/lib" "$scratch/prefix/bin/vilog" plugins)
 grep -q "chi2" <<< "$installed" || { echo "FAIL: installed chi2 not found"; exit 1; }

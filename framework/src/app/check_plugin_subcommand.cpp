@@ -1,5 +1,6 @@
 // `vilog check-plugin LIBRARY [--fixture YAML] [--path DIR ...] [--seed N] [--strict-configure]`:
-// runs the conformance kit (sdk/conformance) on one plugin library and prints its report.
+// runs the conformance kit (conformance/, beside the kernel) on one plugin library and prints
+// its report.
 // Exit 0 when no check fails (skips allowed), 1 when one fails, 2 when the library cannot even
 // be loaded (the host's message) or the fixture is bad.
 #include <filesystem>
@@ -43,8 +44,12 @@ Command registerCheckPluginCommand(CLI::App& root) {
             check.seed = options->seed;
             check.configure_must_check_values = options->strict_configure;
             if (!options->paths.empty()) {
-              check.search_path = kernel::pluginSearchPath(
-                  options->paths, std::filesystem::current_path(), kernel::SearchOrigin::kCommandLine);
+              // --path folders first, then the default search path of a run.
+              for (const kernel::SearchDir& dir : kernel::pluginSearchPath(
+                       options->paths, std::filesystem::current_path(),
+                       kernel::SearchOrigin::kCommandLine)) {
+                check.search_path.push_back(dir.dir);
+              }
             }
             const conformance::PluginCheck result =
                 conformance::checkPlugin(std::filesystem::path(options->library), check);

@@ -3,13 +3,15 @@
 #include <string>
 #include <vector>
 
+#include "vilog/conformance/export.h"
+
 namespace vilog::conformance {
 
 /// The verdict of one check: it passed, it found a problem, or it could not run (and why).
 enum class Outcome { kPass, kFail, kSkip };
 
 /// "PASS", "FAIL", "SKIP".
-const char* toString(Outcome outcome);
+VILOG_CONFORMANCE_API const char* toString(Outcome outcome);
 
 /// One named check and its verdict. `name` is dotted by area ("library.unload",
 /// "parameters.out_of_range", "policy.deterministic"); `message` says what was checked or what
@@ -23,7 +25,7 @@ struct CheckResult {
 };
 
 /// The results of a conformance run, in the order the checks ran.
-class Report {
+class VILOG_CONFORMANCE_API Report {
  public:
   /// Appends a result and returns it (so details can be added).
   CheckResult& add(std::string name, Outcome outcome, std::string message,

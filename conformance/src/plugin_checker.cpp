@@ -2,7 +2,10 @@
 
 #include <memory>
 
+#include "kit_paths.h"
 #include "plugin_host/plugin_error.h"
+#include "plugin_host/plugin_library.h"
+#include "plugin_host/plugin_search_path.h"
 #include "vilog/conformance/library_checks.h"
 #include "vilog/conformance/parameter_checks.h"
 #include "vilog/conformance/policy_checks.h"
@@ -40,32 +43,57 @@ std::shared_ptr<T> typed(const kernel::PluginLibrary& library) {
   return object;
 }
 
+// The folders the name must be unique among: the caller's, or the default search path of a run
+// (and the install's plugin folder beside the kit's shared library, when it runs from there).
+std::vector<kernel::SearchDir> searchPathOf(const CheckPluginOptions& options) {
+  std::vector<kernel::SearchDir> path;
+  if (!options.search_path.empty()) {
+    for (const fs::path& dir : options.search_path) {
+      path.push_back(kernel::SearchDir{fs::absolute(dir).lexically_normal(),
+                                       kernel::SearchOrigin::kCommandLine});
+    }
+    return path;
+  }
+  path = kernel::pluginSearchPath({}, fs::current_path(), kernel::SearchOrigin::kCommandLine);
+  if (const std::optional<fs::path> installed = installedPluginDir()) {
+    bool listed = false;
+    for (const kernel::SearchDir& dir : path) {
+      std::error_code ec;
+      listed = listed || fs::equivalent(dir.dir, *installed, ec);
+    }
+    if (!listed) path.push_back(kernel::SearchDir{*installed, kernel::SearchOrigin::kInstall});
+  }
+  return path;
+}
+
+PluginIdentity identityOf(const kernel::PluginInfo& info) {
+  return PluginIdentity{info.file, info.name, info.kind, info.version, info.summary, info.sdk_version};
+}
+
 }  // namespace
 
 PluginCheck checkPlugin(const fs::path& file, const CheckPluginOptions& options) {
   PluginCheck result;
   std::optional<SourceFixture> user_fixture;
-  if (options.fixture_file) user_fixture = loadSourceFixture(*options.fixture_file);
+  if (options.fixture_file) user_fixture = loadSourceFixture(options.fixture_file->string());
 
   LibraryCheckOptions library_options;
   library_options.load_cycles = options.load_cycles;
-  library_options.search_path =
-      options.search_path.empty()
-          ? kernel::pluginSearchPath({}, fs::current_path(), kernel::SearchOrigin::kCommandLine)
-          : options.search_path;
-  result.info = checkLibrary(file, library_options, result.report);
-  if (!result.info) return result;
+  library_options.search_path = searchPathOf(options);
+  const std::optional<kernel::PluginInfo> info = checkLibrary(file, library_options, result.report);
+  if (!info) return result;
+  result.info = identityOf(*info);
 
   std::unique_ptr<kernel::PluginLibrary> library;
   try {
-    library = std::make_unique<kernel::PluginLibrary>(kernel::PluginLibrary::open(result.info->file));
+    library = std::make_unique<kernel::PluginLibrary>(kernel::PluginLibrary::open(info->file));
   } catch (const std::exception& e) {
     result.report.fail("library.load", std::string("opening it again failed: ") + e.what());
     return result;
   }
   result.loaded = true;
   const kernel::PluginLibrary& lib = *library;
-  const PluginKind kind = result.info->kind;
+  const PluginKind kind = info->kind;
 
   ParameterCheckOptions parameter_options;
   parameter_options.config_path = configPathFor(kind);
@@ -101,10 +129,10 @@ PluginCheck checkPlugin(const fs::path& file, const CheckPluginOptions& options)
       SourceCheckOptions source_options;
       source_options.fixture_given = user_fixture.has_value();
       SourceFixture fixture =
-          user_fixture ? *user_fixture : defaultSourceFixture(result.info->name, example);
-      if (user_fixture && !fixture.plugin.empty() && fixture.plugin != result.info->name) {
+          user_fixture ? *user_fixture : defaultSourceFixture(info->name, example);
+      if (user_fixture && !fixture.plugin.empty() && fixture.plugin != info->name) {
         result.report.fail("source.open", "the fixture is for source plugin '" + fixture.plugin +
-                                              "', the library is '" + result.info->name + "'");
+                                              "', the library is '" + info->name + "'");
         break;
       }
       checkSource([&lib] { return typed<SourcePlugin>(lib); }, fixture, source_options, result.report);
