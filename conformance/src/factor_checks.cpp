@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -19,6 +20,18 @@ namespace {
 
 constexpr int kGuard = 4;           // entries after each buffer that must stay untouched
 constexpr double kGuardValue = -7.25e301;
+// What the outputs are poisoned with before the full call: a quiet NaN with a payload of its own,
+// so that an entry the factor left alone (these very bits) is told from one it wrote NaN or
+// infinity into.
+constexpr std::uint64_t kUnwrittenBits = 0x7ff8'0000'dead'beefull;
+
+double unwrittenValue() {
+  double v;
+  std::memcpy(&v, &kUnwrittenBits, sizeof(v));
+  return v;
+}
+
+bool isUnwritten(double v) { return std::memcmp(&v, &kUnwrittenBits, sizeof(v)) == 0; }
 
 // Residual and Jacobian buffers of one evaluate() call, each with guard entries at its end.
 struct Buffers {
@@ -60,8 +73,8 @@ Report checkFactor(const Factor& factor, kernel::StateRegistryImpl& registry,
   const std::string& p = options.name_prefix;
   const std::vector<std::string>& names = factor.blocks();
   const int dim = factor.residualDim();
-  const char* later[] = {".residual_dim", ".outputs_written", ".same_residual", ".zero_residual",
-                         ".jacobians"};
+  const char* later[] = {".residual_dim", ".outputs_written", ".finite", ".same_residual",
+                         ".zero_residual", ".jacobians"};
 
   // Blocks.
   std::vector<std::string> block_problems;
@@ -95,8 +108,8 @@ Report checkFactor(const Factor& factor, kernel::StateRegistryImpl& registry,
   const std::size_t n = names.size();
   auto all = [](std::size_t) { return true; };
 
-  // One full call on NaN-poisoned buffers.
-  Buffers full(dim, ambient_sizes, std::numeric_limits<double>::quiet_NaN());
+  // One full call on poisoned buffers.
+  Buffers full(dim, ambient_sizes, unwrittenValue());
   bool full_ok = false;
   std::string full_error;
   try {
@@ -143,35 +156,44 @@ Report checkFactor(const Factor& factor, kernel::StateRegistryImpl& registry,
     }
   }
 
-  // Every output written.
+  // Every output written, and finite.
   if (!full_ok) {
     report.fail(p + ".outputs_written", full_error);
+    report.fail(p + ".finite", full_error);
   } else {
-    std::vector<std::string> problems;
-    for (int i = 0; i < dim; ++i) {
-      if (!std::isfinite(full.residuals[i])) {
-        problems.push_back("residual e[" + std::to_string(i) + "] was left unwritten (still NaN) or is not finite");
+    std::vector<std::string> unwritten;
+    std::vector<std::string> not_finite;
+    auto judge = [&](double v, const std::string& what) {
+      if (isUnwritten(v)) {
+        unwritten.push_back(what + " was left unwritten");
+      } else if (!std::isfinite(v)) {
+        not_finite.push_back(what + " is " + number(v));
       }
-    }
+    };
+    for (int i = 0; i < dim; ++i) judge(full.residuals[i], "residual e[" + std::to_string(i) + "]");
     for (std::size_t b = 0; b < n; ++b) {
       const int cols = ambient_sizes[b];
       for (int r = 0; r < dim; ++r) {
         for (int c = 0; c < cols; ++c) {
-          if (!std::isfinite(full.jacobians[b][r * cols + c])) {
-            problems.push_back("Jacobian of '" + names[b] + "' entry (" + std::to_string(r) + ", " +
-                               std::to_string(c) + ") was left unwritten (still NaN) or is not finite");
-          }
+          judge(full.jacobians[b][r * cols + c], "Jacobian of '" + names[b] + "' entry (" +
+                                                     std::to_string(r) + ", " + std::to_string(c) + ")");
         }
       }
     }
-    if (problems.empty()) {
+    if (unwritten.empty()) {
       report.pass(p + ".outputs_written",
-                  "every residual and Jacobian entry is overwritten with a finite value "
-                  "(buffers poisoned with NaN first)");
+                  "every residual and Jacobian entry is overwritten (buffers poisoned first)");
     } else {
-      report.fail(p + ".outputs_written", std::to_string(problems.size()) +
-                                              " output(s) not written; first: " + problems[0],
-                  problems);
+      report.fail(p + ".outputs_written", std::to_string(unwritten.size()) +
+                                              " output(s) not written; first: " + unwritten[0],
+                  unwritten);
+    }
+    if (not_finite.empty()) {
+      report.pass(p + ".finite", "every residual and Jacobian entry written is finite");
+    } else {
+      report.fail(p + ".finite", std::to_string(not_finite.size()) +
+                                     " output(s) not finite; first: " + not_finite[0],
+                  not_finite);
     }
   }
 

@@ -2,10 +2,12 @@
 // − z_b), once with automatic (ambient) Jacobians and once with analytic tangent Jacobians
 // mapped to the ambient space through the pose manifold's PlusJacobian; and broken variants
 // (a wrong Jacobian entry, an unwritten residual, a write beyond the residual) that must fail.
+#include <limits>
 #include <memory>
 
 #include <Eigen/Dense>
 #include <ceres/autodiff_cost_function.h>
+
 #include <gtest/gtest.h>
 
 #include "state/state_registry.h"
@@ -32,7 +34,9 @@ struct LandmarkResidual {
   }
 };
 
-enum class Fault { kNone, kWrongJacobian, kUnwrittenResidual, kWritesBeyond, kWrongJacobianNormal };
+enum class Fault {
+  kNone, kWrongJacobian, kUnwrittenResidual, kWritesBeyond, kWrongJacobianNormal, kNanResidual
+};
 
 // Automatic differentiation: Jacobians with respect to the ambient parameters.
 class AutoLandmarkFactor final : public Factor {
@@ -46,6 +50,7 @@ class AutoLandmarkFactor final : public Factor {
     const int written = fault_ == Fault::kUnwrittenResidual ? 2 : 3;
     for (int i = 0; i < written; ++i) residuals[i] = e[i];
     if (fault_ == Fault::kWritesBeyond) residuals[3] = 0.0;
+    if (fault_ == Fault::kNanResidual) residuals[1] = std::numeric_limits<double>::quiet_NaN();
     if (fault_ == Fault::kWrongJacobian && jacobians != nullptr && jacobians[0] != nullptr) {
       jacobians[0][0 * 7 + 1] += 0.3;  // ∂e0/∂p_y: a tangent direction
     }
@@ -123,7 +128,7 @@ class FactorChecksTest : public ::testing::Test {
 
 void expectAllPass(const Report& report) {
   EXPECT_TRUE(report.allPassed()) << report.format();
-  EXPECT_EQ(report.count(Outcome::kPass), 6u) << report.format();
+  EXPECT_EQ(report.count(Outcome::kPass), 7u) << report.format();
 }
 
 TEST_F(FactorChecksTest, CorrectAutodiffFactorPasses) {
@@ -154,6 +159,17 @@ TEST_F(FactorChecksTest, UnwrittenResidualEntryFails) {
   ASSERT_NE(result, nullptr);
   EXPECT_EQ(result->outcome, Outcome::kFail) << report.format();
   EXPECT_NE(result->message.find("e[2]"), std::string::npos) << result->message;
+}
+
+TEST_F(FactorChecksTest, NanResidualFailsFiniteNotOutputsWritten) {
+  // Written, but NaN: the entry is not left at the kit's poison, so only `finite` fails.
+  const Report report = checkFactor(AutoLandmarkFactor(z_b_, Fault::kNanResidual), registry_);
+  const CheckResult* finite = report.find("factor.finite");
+  ASSERT_NE(finite, nullptr);
+  EXPECT_EQ(finite->outcome, Outcome::kFail) << report.format();
+  EXPECT_NE(finite->message.find("e[1]"), std::string::npos) << finite->message;
+  EXPECT_EQ(report.outcomeOf("factor.outputs_written"), Outcome::kPass) << report.format();
+  EXPECT_EQ(report.outcomeOf("factor.residual_dim"), Outcome::kPass);
 }
 
 TEST_F(FactorChecksTest, WriteBeyondTheResidualFails) {

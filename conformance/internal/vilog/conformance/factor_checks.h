@@ -35,8 +35,9 @@ struct FactorCheckOptions {
 ///   <p>.residual_dim      residualDim() is the expected one (when given), and evaluate() writes
 ///                         nothing beyond residualDim() residuals and residualDim() × ambient
 ///                         Jacobian entries (guard entries after each buffer stay untouched);
-///   <p>.outputs_written   with residual and Jacobian buffers poisoned with NaN, evaluate()
-///                         returns true and overwrites every entry with a finite value;
+///   <p>.outputs_written   with residual and Jacobian buffers poisoned (a NaN of a payload of
+///                         the kit's own), evaluate() returns true and overwrites every entry;
+///   <p>.finite            every entry it wrote is finite (no NaN, no infinity);
 ///   <p>.same_residual     the residual is the same without Jacobians, and with each block's
 ///                         Jacobian requested alone (the others null, as Ceres does for
 ///                         constant blocks), whose Jacobian is then the same as in the full call;
