@@ -9,7 +9,8 @@ namespace vilog::conformance {
 
 std::optional<std::filesystem::path> installedPluginDir() {
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&installedPluginDir), &info) == 0 || info.dli_fname == nullptr) {
+  if (dladdr(reinterpret_cast<void*>(&installedPluginDir), &info) == 0 ||
+      info.dli_fname == nullptr) {
     return std::nullopt;
   }
   const std::filesystem::path object(info.dli_fname);

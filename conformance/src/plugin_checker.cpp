@@ -9,6 +9,7 @@
 #include "vilog/conformance/library_checks.h"
 #include "vilog/conformance/parameter_checks.h"
 #include "vilog/conformance/policy_checks.h"
+#include "vilog/conformance/sensor_checks.h"
 #include "vilog/conformance/source_checks.h"
 #include "vilog/conformance/source_fixture.h"
 #include "vilog/elastic_policy.h"
@@ -138,9 +139,27 @@ PluginCheck checkPlugin(const fs::path& file, const CheckPluginOptions& options)
       checkSource([&lib] { return typed<SourcePlugin>(lib); }, fixture, source_options, result.report);
       break;
     }
-    case PluginKind::kSensor:
-      result.report.skip("sensor.factors", "sensor factor checks need a fixture hook (next issue)");
+    case PluginKind::kSensor: {
+      if (!options.fixture_file) {
+        result.report.skip("sensor.fixture",
+                           "no fixture (--fixture YAML: a short noise-free simulated run of this "
+                           "plugin with the in-tree imu; see docs/writing_plugins.md)");
+        break;
+      }
+      // The checked library stays loaded by `library`: the fixture's plugin host opens the same
+      // file again (one more reference), so its unload check above is not affected.
+      SensorCheckOptions sensor_options;
+      sensor_options.fixture_file = *options.fixture_file;
+      sensor_options.overrides = options.fixture_overrides;
+      sensor_options.plugin_name = info->name;
+      sensor_options.library_file = info->file;
+      sensor_options.first_dirs = {fs::absolute(info->file).parent_path()};
+      if (const std::optional<fs::path> installed = installedPluginDir()) {
+        sensor_options.last_dirs = {*installed};
+      }
+      checkSensor(sensor_options, result.report);
       break;
+    }
   }
   return result;
 }

@@ -74,6 +74,12 @@ class ImuPlugin final : public SensorPlugin {
   void emit(WindowBatch& batch) override;
   void onMarginalize(MarginalizationBatch& batch) override;
   std::vector<ReportValue> report() const override;
+  /// The conformance kit's tolerance at the simulator's truth (SensorPlugin): 0.2 σ, the
+  /// mid-point pre-integration of noise-free 200 Hz samples between keyframes (its own unit test
+  /// asserts the same bound). configs/conformance/imu.yaml's drive stays near 0.06 σ; a sharp
+  /// turn at 8 m/s (8 m/s² of centripetal acceleration built up within 0.1 s) reaches 3 σ: the
+  /// discretisation is the model's, so the fixture's motion is gentle.
+  double truthResidualTolerance() const override { return 0.2; }
 
   const Options& options() const { return options_; }
   /// The propagation service this plugin offers.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
+#include <system_error>
 
 #include "vilog/errors.h"
 
@@ -92,6 +94,25 @@ bool FolderSource::hasGroundTruth() const { return open_ && reader_.hasGroundTru
 std::vector<GroundTruthPose> FolderSource::groundTruth() const {
   if (!open_) return {};
   return reader_.groundTruth();
+}
+
+void FolderSource::writeExtras(const std::string& directory) const {
+  if (!open_) return;
+  // What the data set holds besides its index, streams and ground truth (the simulator's
+  // truth.yaml and outlier list): copied as it is, so that a data set written from this source
+  // keeps it, and so that the conformance kit finds the truth of a fixture read from a folder.
+  std::set<std::string> own{dataset::kIndexFileName};
+  for (const dataset::StreamInfo& s : reader_.index().sensors) own.insert(s.file);
+  if (!reader_.index().ground_truth_file.empty()) own.insert(reader_.index().ground_truth_file);
+  std::error_code ec;
+  fs::create_directories(directory, ec);
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory_)) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || own.count(name)) continue;
+    const fs::path target = fs::path(directory) / name;
+    if (fs::exists(target) && fs::equivalent(target, entry.path())) continue;
+    fs::copy_file(entry.path(), target, fs::copy_options::overwrite_existing);
+  }
 }
 
 }  // namespace vilog::sources

@@ -32,6 +32,10 @@ class FolderSource final : public SourcePlugin {
   std::optional<std::pair<Timestamp, Timestamp>> timeSpan() const override;
   bool hasGroundTruth() const override;
   std::vector<GroundTruthPose> groundTruth() const override;
+  /// Copies the data set's other files (the simulator's truth.yaml and outlier list: everything
+  /// but dataset.yaml, the stream files and the ground truth) into `directory`: a data set
+  /// written from this source keeps them, and the conformance kit finds a fixture's truth there.
+  void writeExtras(const std::string& directory) const override;
 
   /// The folder being read, resolved against the config's folder (empty before open()).
   const std::string& directory() const { return directory_; }

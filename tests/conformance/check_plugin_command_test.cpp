@@ -65,5 +65,14 @@ TEST(CheckPluginCommand, BadFixtureExitsTwo) {
   fs::remove(fixture);
 }
 
+TEST(CheckPluginCommand, SensorFixtureTheKernelRefusesExitsTwo) {
+  // --set reaches the sensor's fixture, validated as `vilog run` validates a config.
+  const std::string fixture = std::string(VILOG_SOURCE_DIR) + "/configs/conformance/gnss.yaml";
+  const CommandRun r = runVilog("check-plugin " + test::realPlugin("gnss").string() + " --fixture " +
+                                fixture + " --set estimator.no_such_key=1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("estimator.no_such_key"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace vilog::conformance

@@ -1,8 +1,10 @@
-// `vilog check-plugin LIBRARY [--fixture YAML] [--path DIR ...] [--seed N] [--strict-configure]`:
+// `vilog check-plugin LIBRARY [--fixture YAML] [--set KEY=VALUE ...] [--path DIR ...] [--seed N]
+// [--strict-configure]`:
 // runs the conformance kit (conformance/, beside the kernel) on one plugin library and prints
 // its report.
 // Exit 0 when no check fails (skips allowed), 1 when one fails, 2 when the library cannot even
-// be loaded (the host's message) or the fixture is bad.
+// be loaded (the host's message) or the fixture is bad (a sensor's fixture the kernel refuses as
+// a run config included).
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -23,14 +25,20 @@ Command registerCheckPluginCommand(CLI::App& root) {
     std::string library;
     std::string fixture;
     std::vector<std::string> paths;
+    std::vector<std::string> sets;
     std::uint64_t seed = 1;
     bool strict_configure = false;
   };
   auto options = std::make_shared<Options>();
   sub->add_option("LIBRARY", options->library, "the plugin library (.so) to check")->required();
   sub->add_option("--fixture", options->fixture,
-                  "a YAML file with `source:` (parameters) and `sensors:` to open a source with")
+                  "a source: a YAML file with `source:` (parameters) and `sensors:` to open it "
+                  "with; a sensor: its fixture, a run config of a short noise-free simulated "
+                  "stream with the in-tree imu and this plugin (e.g. configs/conformance/gnss.yaml)")
       ->type_name("YAML");
+  sub->add_option("--set", options->sets,
+                  "KEY=VALUE applied to a sensor's fixture, as `vilog run --set` (repeatable)")
+      ->type_name("KEY=VALUE");
   sub->add_option("--path", options->paths,
                   "a folder searched first for plugins of the same name (repeatable)");
   sub->add_option("--seed", options->seed, "seed of the generated policy inputs")
@@ -41,6 +49,7 @@ Command registerCheckPluginCommand(CLI::App& root) {
   return {sub, [options]() -> int {
             conformance::CheckPluginOptions check;
             if (!options->fixture.empty()) check.fixture_file = options->fixture;
+            check.fixture_overrides = options->sets;
             check.seed = options->seed;
             check.configure_must_check_values = options->strict_configure;
             if (!options->paths.empty()) {

@@ -82,6 +82,15 @@ class VILOG_API SensorPlugin : public Plugin {
 
   /// What the sensor estimated, read after each window.
   virtual std::vector<ReportValue> report() const { return {}; }
+
+  /// How close to 0 every factor of this sensor is (max |e_i|, whitened: in σ) at the truth of a
+  /// noise-free simulation whose true time offsets are 0: the tolerance of the conformance kit's
+  /// `sensor.factors.zero_residual` check (DESIGN.md, "Conformance kit"), where the kit sets every
+  /// block a factor names to the simulator's truth. A model exact on noise-free data promises
+  /// round-off and the kit's interpolation of the 100 Hz ground truth: the default, 1e-3 σ. A
+  /// model with a discretisation error of its own says how large it is (the IMU: pre-integrated
+  /// 200 Hz samples). Read by the kit only; the estimator never uses it.
+  virtual double truthResidualTolerance() const { return 1e-3; }
 };
 
 }  // namespace vilog
