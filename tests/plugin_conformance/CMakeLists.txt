@@ -1,5 +1,5 @@
 # Every plugin vilog ships goes through the conformance kit, exactly as a third party's would:
-# `vilog check-plugin <library>` must exit 0. The folder source is checked on a data set that
+# `vilog check-plugin <library> [--fixture ...]` must exit 0. The folder source is checked on a data set that
 # `vilog sim` writes first (a ctest fixture), so that check also covers the sim → folder path.
 set(dataset_dir ${CMAKE_CURRENT_BINARY_DIR}/fixture_dataset)
 add_test(NAME conformance.write_fixture_dataset
@@ -9,10 +9,15 @@ set_tests_properties(conformance.write_fixture_dataset PROPERTIES
   FIXTURES_SETUP vilog_fixture_dataset LABELS "unit;conformance")
 configure_file(folder_fixture.yaml.in ${CMAKE_CURRENT_BINARY_DIR}/folder_fixture.yaml @ONLY)
 
+# The sensors on their fixtures (configs/conformance/): a short noise-free simulated run through
+# the production estimator, every factor checked at the simulator's truth.
+set(fixtures ${PROJECT_SOURCE_DIR}/configs/conformance)
 foreach(plugin chi2 keep_all schedule sim folder gnss imu)
   set(args $<TARGET_FILE:vilog_plugin_${plugin}>)
   if(plugin STREQUAL "folder")
     list(APPEND args --fixture ${CMAKE_CURRENT_BINARY_DIR}/folder_fixture.yaml)
+  elseif(plugin STREQUAL "gnss" OR plugin STREQUAL "imu")
+    list(APPEND args --fixture ${fixtures}/${plugin}.yaml)
   endif()
   add_test(NAME conformance.${plugin} COMMAND vilog check-plugin ${args})
   set_tests_properties(conformance.${plugin} PROPERTIES LABELS "unit;conformance" TIMEOUT 300)
@@ -20,3 +25,7 @@ foreach(plugin chi2 keep_all schedule sim folder gnss imu)
     set_tests_properties(conformance.${plugin} PROPERTIES FIXTURES_REQUIRED vilog_fixture_dataset)
   endif()
 endforeach()
+# The gnss fixture with a true clock offset: every check but the residual at the truth.
+add_test(NAME conformance.gnss_time_offset
+  COMMAND vilog check-plugin $<TARGET_FILE:vilog_plugin_gnss> --fixture ${fixtures}/gnss_time_offset.yaml)
+set_tests_properties(conformance.gnss_time_offset PROPERTIES LABELS "unit;conformance" TIMEOUT 300)
