@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# template_test.sh BUILD_DIR TEMPLATE_DIR SCRATCH_DIR CMAKE
+# template_test.sh BUILD_DIR TEMPLATE_DIR SCRATCH_DIR CMAKE SOURCE_DIR
 set -euo pipefail
-build=$1 template=$2 scratch=$3 cmake=$4
+build=$1 template=$2 scratch=$3 cmake=$4 source=$5
 rm -rf "$scratch"
 mkdir -p "$scratch"
 "$cmake" --install "$build" --prefix "$scratch/prefix" > "$scratch/install.log"
@@ -21,6 +21,12 @@ grep -q "share" <<< "$params" || { echo "FAIL: parameter 'share' not shown"; exi
   || { cat "$scratch/conformance.log"; echo "FAIL: the template's conformance test"; exit 1; }
 grep -q "PASS  policy.keeps_imu_and_prior" "$scratch/conformance.log" \
   || { cat "$scratch/conformance.log"; echo "FAIL: the kit did not run the policy checks"; exit 1; }
+# The installed kit runs a sensor on its fixture too (the in-tree imu found beside the kit).
+"$scratch/plugin/my_policy_conformance" "$scratch/prefix/lib/vilog/plugins/libvilog_plugin_gnss.so" \
+  "$source/configs/conformance/gnss.yaml" > "$scratch/sensor_conformance.log" \
+  || { cat "$scratch/sensor_conformance.log"; echo "FAIL: the installed kit on the gnss fixture"; exit 1; }
+grep -q "PASS  sensor.factors.zero_residual" "$scratch/sensor_conformance.log" \
+  || { cat "$scratch/sensor_conformance.log"; echo "FAIL: the sensor checks did not run"; exit 1; }
 # Only the kit's public API is exported: its copy of the kernel stays hidden.
 if nm -D --defined-only "$scratch/prefix/lib/libvilog_conformance.so" | grep -q "vilog6kernel"; then
   echo "FAIL: libvilog_conformance.so exports kernel symbols"; exit 1
