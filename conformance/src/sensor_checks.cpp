@@ -22,6 +22,7 @@
 #include "config/config_loader.h"
 #include "graph/factor_cost_function.h"
 #include "graph/graph_manager.h"
+#include "input_faults.h"
 #include "pipeline/estimator_run.h"
 #include "pipeline/run_assembly.h"
 #include "state/state_registry.h"
@@ -179,13 +180,39 @@ class RecordingMarginalization final : public MarginalizationBatch {
 class FixtureRun {
  public:
   FixtureRun(const std::set<std::string>& tested, const FactorCheckOptions& factor_options,
-             std::shared_ptr<SourcePlugin> source, fs::path extras_dir)
+             std::shared_ptr<SourcePlugin> source, fs::path extras_dir,
+             std::optional<InputFault> fault)
       : tested_(tested),
         factor_options_(factor_options),
         source_(std::move(source)),
-        extras_dir_(std::move(extras_dir)) {}
+        extras_dir_(std::move(extras_dir)),
+        fault_(fault) {}
 
   bool tested(const std::string& sensor) const { return tested_.count(sensor) != 0; }
+
+  /// The bad input this run hands the sensors under test (none: the fixture as it is).
+  const std::optional<InputFault>& fault() const { return fault_; }
+
+  /// A bad copy was handed to `sensor` (kind fault()): it was dropped or kept without a word
+  /// (`error` empty), refused with an InputError (`error` its message, `clear` true), or it
+  /// threw something else (`clear` false: a defect).
+  void badInput(const std::string& sensor, Timestamp stamp, const std::string& error, bool clear) {
+    if (error.empty()) {
+      ++bad_absorbed_;
+      bad_input_.pass();
+    } else if (clear) {
+      ++bad_refused_;
+      bad_input_.pass();
+    } else {
+      bad_input_.fail(sensor + " consume() of the bad copy at " + seconds(stamp) +
+                      " threw what is not an InputError: " + error);
+    }
+  }
+  int badAbsorbed() const { return bad_absorbed_; }
+  int badRefused() const { return bad_refused_; }
+  const Tally& badInputTally() const { return bad_input_; }
+  /// Blocks whose value was not finite after a window (the first few).
+  const std::vector<std::string>& nonFiniteStates() const { return non_finite_states_; }
 
   void initialized(const SensorContext& context) {
     if (states_ == nullptr) states_ = dynamic_cast<kernel::StateRegistryImpl*>(context.states);
@@ -230,6 +257,7 @@ class FixtureRun {
     }
     noteGoneBlocks();
     if (tested(sensor)) checkActiveFactors(sensor);
+    checkStatesFinite();
   }
 
   // Before the kernel sees a factor of a sensor under test: is it on a block that has left?
@@ -299,6 +327,27 @@ class FixtureRun {
       if (!now.count(name)) gone_.emplace(name, window());
     }
     known_ = std::move(now);
+  }
+
+  // After a window: every block's value is finite (a NaN measurement that reached a state would
+  // end up in the trajectory).
+  void checkStatesFinite() {
+    if (states_ == nullptr || non_finite_states_.size() >= kMaxDetails) return;
+    for (const BlockInfo* info : states_->blocks()) {
+      const double* value = states_->find(info->name);
+      if (value == nullptr) continue;
+      for (int i = 0; i < info->ambient_size; ++i) {
+        if (std::isfinite(value[i])) continue;
+        const std::string line = "after window " + std::to_string(window()) + ": '" +
+                                 info->name + "' is not finite";
+        if (std::find(seen_non_finite_.begin(), seen_non_finite_.end(), info->name) ==
+            seen_non_finite_.end()) {
+          seen_non_finite_.push_back(info->name);
+          non_finite_states_.push_back(line);
+        }
+        break;
+      }
+    }
   }
 
   // After a window: no active factor of `sensor` stays on a block that left.
@@ -647,6 +696,12 @@ class FixtureRun {
   Tally marginalised_;
   std::vector<std::string> errors_;
   std::vector<std::string> digest_;
+  std::optional<InputFault> fault_;
+  Tally bad_input_;
+  int bad_absorbed_ = 0;
+  int bad_refused_ = 0;
+  std::vector<std::string> non_finite_states_;
+  std::vector<std::string> seen_non_finite_;
 };
 
 FactorId RecordingBatch::add(std::shared_ptr<const Factor> factor) {
@@ -681,8 +736,20 @@ class RecordingSensor final : public SensorPlugin {
   }
   void consume(const MeasurementData& measurement) override {
     run_.consumed(stampOf(measurement));
+    const bool inject = injectHere();
+    const InputFault fault = run_.fault() ? *run_.fault() : InputFault::kNan;
+    if (inject && fault != InputFault::kOutOfOrder) {
+      if (const std::optional<MeasurementData> bad = badCopy(fault, measurement)) deliverBad(*bad);
+    }
     noted("consume()", [&] { inner_->consume(measurement); });
     run_.readyUntil(name_, noted("readyUntil()", [&] { return inner_->readyUntil(); }));
+    if (run_.fault() && run_.tested(name_)) {
+      if (inject && fault == InputFault::kOutOfOrder && previous_ &&
+          stampOf(*previous_) < stampOf(measurement)) {
+        deliverBad(*previous_);
+      }
+      previous_ = measurement;
+    }
   }
   Timestamp readyUntil() const override {
     const Timestamp ready = noted("readyUntil()", [&] { return inner_->readyUntil(); });
@@ -723,6 +790,32 @@ class RecordingSensor final : public SensorPlugin {
   }
 
  private:
+  // Bad input goes to a sensor under test now and then: before (or after) its 3rd measurement,
+  // then at gaps of at least 5 growing by 30 %, so that it keeps running on good data in between
+  // and a 200 Hz IMU meets bad samples over the whole fixture, not only in its first second.
+  bool injectHere() {
+    if (!run_.fault() || !run_.tested(name_)) return false;
+    if (++consumed_ != next_injection_) return false;
+    next_injection_ = std::max(next_injection_ + 5, next_injection_ * 13 / 10);
+    return true;
+  }
+
+  // Hands a bad copy over, as the kernel would, and tells the run how the plugin took it.
+  void deliverBad(const MeasurementData& bad) {
+    const Timestamp stamp = stampOf(bad);
+    try {
+      inner_->consume(bad);
+      run_.badInput(name_, stamp, "", true);
+    } catch (const InputError& e) {
+      run_.badInput(name_, stamp, e.what(), true);
+    } catch (const std::exception& e) {
+      run_.badInput(name_, stamp, e.what(), false);
+    } catch (...) {
+      run_.badInput(name_, stamp, "an exception that is not a std::exception", false);
+    }
+    run_.readyUntil(name_, noted("readyUntil()", [&] { return inner_->readyUntil(); }));
+  }
+
   template <class F>
   auto noted(const char* call, F&& f) const -> decltype(f()) {
     try {
@@ -739,6 +832,9 @@ class RecordingSensor final : public SensorPlugin {
   std::string name_;
   std::shared_ptr<SensorPlugin> inner_;
   FixtureRun& run_;
+  long consumed_ = 0;
+  long next_injection_ = 3;
+  std::optional<MeasurementData> previous_;
 };
 
 // A fresh scratch folder for one fixture run's outputs and the source's extras.
@@ -770,7 +866,8 @@ struct RunResult {
   std::vector<std::string> tested;
 };
 
-RunResult runFixture(const SensorCheckOptions& options, const FactorCheckOptions& factor_options) {
+RunResult runFixture(const SensorCheckOptions& options, const FactorCheckOptions& factor_options,
+                     std::optional<InputFault> fault = std::nullopt) {
   RunResult result;
   // The plugin search path: the library's folder first, then the fixture's own plugin_paths
   // (resolved against the fixture's folder), as one --set override after the user's.
@@ -830,8 +927,8 @@ RunResult runFixture(const SensorCheckOptions& options, const FactorCheckOptions
     }
   }
 
-  result.run =
-      std::make_unique<FixtureRun>(tested, factor_options, assembly.source, scratch / "extras");
+  result.run = std::make_unique<FixtureRun>(tested, factor_options, assembly.source,
+                                            scratch / "extras", fault);
   FixtureRun& run = *result.run;
   for (kernel::SensorInstance& sensor : assembly.sensors) {
     if (tested.count(sensor.node.instance)) {
@@ -894,6 +991,82 @@ void reportTally(Report& report, const std::string& name, const Tally& tally,
   }
 }
 
+// The second run: the same input, bit for bit the same output.
+void checkDeterministic(const SensorCheckOptions& options, const FactorCheckOptions& factor_options,
+                        const FixtureRun& run, Report& report) {
+  RunResult second = runFixture(options, factor_options);
+  if (!second.run || !second.failure.empty()) {
+    report.fail("sensor.deterministic",
+                "the second run did not reach its end: " +
+                    (second.failure.empty() ? std::string("?") : second.failure));
+    return;
+  }
+  const std::vector<std::string>& a = run.digest();
+  const std::vector<std::string>& b = second.run->digest();
+  const std::size_t common = std::min(a.size(), b.size());
+  std::size_t i = 0;
+  while (i < common && a[i] == b[i]) ++i;
+  if (i == common && a.size() == b.size()) {
+    report.pass("sensor.deterministic",
+                "two runs bit-identical: " + std::to_string(a.size()) +
+                    " records (factors with their residuals and Jacobians at the estimate and at "
+                    "the truth, readyUntil(), report())");
+  } else {
+    report.fail("sensor.deterministic",
+                "the two runs differ at record " + std::to_string(i + 1) + " of " +
+                    std::to_string(a.size()),
+                {"first run:  " + (i < a.size() ? a[i] : std::string("(ended)")),
+                 "second run: " + (i < b.size() ? b[i] : std::string("(ended)"))});
+  }
+}
+
+// One run with bad input of one kind handed to the sensors under test: each bad copy dropped or
+// refused with an InputError, the run reaching its end, every factor finite, every state finite.
+void checkBadInput(const SensorCheckOptions& options, const FactorCheckOptions& factor_options,
+                   InputFault fault, Report& report) {
+  const std::string name = std::string("sensor.bad_input.") + inputFaultName(fault);
+  RunResult result = runFixture(options, factor_options, fault);
+  if (!result.run) {
+    report.fail(name, "the run could not be made: " + result.failure);
+    return;
+  }
+  const FixtureRun& run = *result.run;
+  const int handed = run.badAbsorbed() + run.badRefused() + run.badInputTally().failed;
+  if (handed == 0) {
+    report.skip(name, std::string("no measurement of the sensor(s) under test has a ") +
+                          (fault == InputFault::kEmpty ? "meaning when empty" : "value to spoil") +
+                          " (or too few arrived)");
+    return;
+  }
+  std::vector<std::string> problems;
+  if (!result.failure.empty()) problems.push_back(result.failure);
+  for (const std::string& f : run.badInputTally().failures) problems.push_back(f);
+  for (const std::string& e : run.errors()) problems.push_back("a later call threw: " + e);
+  for (const char* check : {"finite", "outputs_written"}) {
+    const auto it = run.factorTallies().find(check);
+    if (it == run.factorTallies().end()) continue;
+    for (const std::string& f : it->second.failures) {
+      problems.push_back(std::string("a factor fails '") + check + "': " + f);
+    }
+  }
+  for (const std::string& line : run.nonFiniteStates()) problems.push_back(line);
+  if (!problems.empty()) {
+    std::vector<std::string> details(
+        problems.begin() + 1,
+        problems.begin() + std::min<std::ptrdiff_t>(kMaxDetails, problems.size()));
+    report.fail(name,
+                std::to_string(handed) + " bad measurement(s) handed over; " +
+                    std::to_string(problems.size()) + " problem(s); first: " + problems.front(),
+                details);
+    return;
+  }
+  report.pass(name, std::to_string(handed) + " bad measurement(s) handed over: " +
+                        std::to_string(run.badAbsorbed()) + " dropped or kept without a word, " +
+                        std::to_string(run.badRefused()) +
+                        " refused with an InputError; the run went on to its end, every factor "
+                        "and every state finite");
+}
+
 }  // namespace
 
 void checkSensor(const SensorCheckOptions& options, Report& report) {
@@ -909,6 +1082,9 @@ void checkSensor(const SensorCheckOptions& options, Report& report) {
     report.skip("sensor.ready_until", why);
     report.skip("sensor.marginalised_blocks", why);
     report.skip("sensor.deterministic", why);
+    for (InputFault fault : kInputFaults) {
+      report.skip(std::string("sensor.bad_input.") + inputFaultName(fault), why);
+    }
   };
   if (!first.run) {
     report.fail("sensor.fixture", first.failure);
@@ -972,31 +1148,8 @@ void checkSensor(const SensorCheckOptions& options, Report& report) {
   reportTally(report, "sensor.marginalised_blocks", run.marginalised(),
               "factors handed over, none on a block that left the window, and none left on one");
 
-  // The second run: the same input, bit for bit the same output.
-  RunResult second = runFixture(options, factor_options);
-  if (!second.run || !second.failure.empty()) {
-    report.fail("sensor.deterministic",
-                "the second run did not reach its end: " +
-                    (second.failure.empty() ? std::string("?") : second.failure));
-    return;
-  }
-  const std::vector<std::string>& a = run.digest();
-  const std::vector<std::string>& b = second.run->digest();
-  const std::size_t common = std::min(a.size(), b.size());
-  std::size_t i = 0;
-  while (i < common && a[i] == b[i]) ++i;
-  if (i == common && a.size() == b.size()) {
-    report.pass("sensor.deterministic",
-                "two runs bit-identical: " + std::to_string(a.size()) +
-                    " records (factors with their residuals and Jacobians at the estimate and at "
-                    "the truth, readyUntil(), report())");
-  } else {
-    report.fail("sensor.deterministic",
-                "the two runs differ at record " + std::to_string(i + 1) + " of " +
-                    std::to_string(a.size()),
-                {"first run:  " + (i < a.size() ? a[i] : std::string("(ended)")),
-                 "second run: " + (i < b.size() ? b[i] : std::string("(ended)"))});
-  }
+  checkDeterministic(options, factor_options, run, report);
+  for (InputFault fault : kInputFaults) checkBadInput(options, factor_options, fault, report);
 }
 
 }  // namespace vilog::conformance

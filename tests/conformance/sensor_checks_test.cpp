@@ -37,7 +37,10 @@ const char* const kSensorChecks[] = {"sensor.fixture",
                                      "sensor.factors.jacobians",
                                      "sensor.ready_until",
                                      "sensor.marginalised_blocks",
-                                     "sensor.deterministic"};
+                                     "sensor.deterministic",
+                                     "sensor.bad_input.nan",
+                                     "sensor.bad_input.inf",
+                                     "sensor.bad_input.out_of_order"};
 
 void expectEverySensorCheckPasses(const PluginCheck& check) {
   ASSERT_TRUE(check.loaded) << check.report.format();
@@ -206,6 +209,58 @@ TEST_F(BrokenSensors, AFactorOnAMarginalisedBlockFails) {
   EXPECT_EQ(result.report.outcomeOf("sensor.runs_clean"), Outcome::kFail);
   EXPECT_EQ(result.report.outcomeOf("sensor.factors.jacobians"), Outcome::kPass)
       << result.report.format();
+}
+
+TEST_F(BrokenSensors, AnEmptyFixMeansNothingAndIsSkipped) {
+  const PluginCheck result = check("good");
+  const CheckResult* empty = result.report.find("sensor.bad_input.empty");
+  ASSERT_NE(empty, nullptr) << result.report.format();
+  EXPECT_EQ(empty->outcome, Outcome::kSkip) << result.report.format();
+  // The other kinds were handed over, and the GNSS plugin dropped them with a warning.
+  const CheckResult* nan = result.report.find("sensor.bad_input.nan");
+  ASSERT_NE(nan, nullptr);
+  EXPECT_NE(nan->message.find("dropped"), std::string::npos) << nan->message;
+}
+
+TEST_F(BrokenSensors, AReadyUntilGoingBackFails) {
+  const PluginCheck result = check("ready_goes_back");
+  const CheckResult* ready = result.report.find("sensor.ready_until");
+  ASSERT_NE(ready, nullptr);
+  EXPECT_EQ(ready->outcome, Outcome::kFail) << result.report.format();
+  EXPECT_NE(ready->message.find("went back"), std::string::npos) << ready->message;
+  for (const char* name : {"sensor.factors.jacobians", "sensor.factors.zero_residual",
+                           "sensor.marginalised_blocks", "sensor.bad_input.nan"}) {
+    EXPECT_EQ(result.report.outcomeOf(name), Outcome::kPass) << name << "\n"
+                                                             << result.report.format();
+  }
+}
+
+TEST_F(BrokenSensors, TrustingANanFixFailsTheBadInputChecks) {
+  const PluginCheck result = check("trusts_input");
+  for (const char* name : {"sensor.bad_input.nan", "sensor.bad_input.inf"}) {
+    const CheckResult* bad = result.report.find(name);
+    ASSERT_NE(bad, nullptr) << name;
+    EXPECT_EQ(bad->outcome, Outcome::kFail) << result.report.format();
+    EXPECT_NE(bad->message.find("finite"), std::string::npos) << bad->message;
+  }
+  // On the fixture's own (good) data it is a correct sensor.
+  for (const char* name : {"sensor.factors.finite", "sensor.factors.zero_residual",
+                           "sensor.deterministic", "sensor.bad_input.out_of_order"}) {
+    EXPECT_EQ(result.report.outcomeOf(name), Outcome::kPass) << name << "\n"
+                                                             << result.report.format();
+  }
+}
+
+TEST_F(BrokenSensors, ThrowingSomethingElseThanInputErrorOnAnOldStampFails) {
+  const PluginCheck result = check("throws_on_old_stamp");
+  const CheckResult* bad = result.report.find("sensor.bad_input.out_of_order");
+  ASSERT_NE(bad, nullptr);
+  EXPECT_EQ(bad->outcome, Outcome::kFail) << result.report.format();
+  EXPECT_NE(bad->message.find("not an InputError"), std::string::npos) << bad->message;
+  for (const char* name : {"sensor.runs_clean", "sensor.bad_input.nan", "sensor.deterministic"}) {
+    EXPECT_EQ(result.report.outcomeOf(name), Outcome::kPass) << name << "\n"
+                                                             << result.report.format();
+  }
 }
 
 }  // namespace

@@ -9,10 +9,19 @@
 //                                   factor: its Jacobians stay right);
 //   VILOG_BROKEN_MARGINALISED_BLOCK after a keyframe with a fix left the window, hands over a copy
 //                                   of that fix's factor once more (on the marginalised block);
+//   VILOG_BROKEN_READY_GOES_BACK    readyUntil() answers 1 s before its newest fix once, after
+//                                   its 10th fix (what it had answered was later);
+//   VILOG_BROKEN_TRUSTS_INPUT       a fix with a non-finite value is not checked: from then on
+//                                   every factor it hands over carries that value (NaN residual);
+//   VILOG_BROKEN_THROWS_ON_OLD_STAMP  a fix whose stamp goes back throws std::logic_error (not
+//                                   the InputError a bad measurement calls for);
 //   none of them                    a correct sensor ("conformance_sensor_good").
 // Its plugin name is VILOG_BROKEN_NAME: a fixture names it instead of `gnss` and reads the GNSS
 // stream from a data set (the folder source), since the simulator serves only the in-tree names.
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <memory>
 #include <random>
 #include <utility>
@@ -25,9 +34,10 @@ namespace vilog::conformance_test {
 
 class FaultyFactor final : public Factor {
  public:
-  explicit FaultyFactor(std::shared_ptr<const Factor> inner)
+  explicit FaultyFactor(std::shared_ptr<const Factor> inner, double poison = 0.0)
       : Factor(inner->modality(), inner->keyframe(), inner->residualDim(), inner->blocks()),
-        inner_(std::move(inner)) {
+        inner_(std::move(inner)),
+        poison_(poison) {
 #ifdef VILOG_BROKEN_RANDOM_RESIDUAL
     std::random_device device;
     std::uniform_real_distribution<double> offset(1.0, 2.0);
@@ -50,23 +60,26 @@ class FaultyFactor final : public Factor {
 #ifdef VILOG_BROKEN_RANDOM_RESIDUAL
     for (int i = 0; i < residualDim(); ++i) residuals[i] += offset_;
 #endif
+    residuals[0] += poison_;  // 0, or the non-finite value a trusting sensor took in
     return true;
   }
 
  private:
   std::shared_ptr<const Factor> inner_;
   double offset_ = 0.0;
+  double poison_ = 0.0;
 };
 
 // The batch the GNSS plugin emits into: each factor goes on wrapped (GNSS factors: the fault;
 // its lever-arm prior, when it estimates one, unchanged).
 class RewritingBatch final : public WindowBatch {
  public:
-  RewritingBatch(WindowBatch& inner, std::vector<std::shared_ptr<const Factor>>& handed)
-      : inner_(inner), handed_(handed) {}
+  RewritingBatch(WindowBatch& inner, std::vector<std::shared_ptr<const Factor>>& handed,
+                 double poison)
+      : inner_(inner), handed_(handed), poison_(poison) {}
   FactorId add(std::shared_ptr<const Factor> factor) override {
     if (factor && factor->modality() == modality::kGnss) {
-      factor = std::make_shared<FaultyFactor>(std::move(factor));
+      factor = std::make_shared<FaultyFactor>(std::move(factor), poison_);
     }
     handed_.push_back(factor);
     return inner_.add(std::move(factor));
@@ -76,6 +89,7 @@ class RewritingBatch final : public WindowBatch {
  private:
   WindowBatch& inner_;
   std::vector<std::shared_ptr<const Factor>>& handed_;
+  double poison_ = 0.0;
 };
 
 class BrokenSensor final : public SensorPlugin {
@@ -87,13 +101,36 @@ class BrokenSensor final : public SensorPlugin {
   }
   Modality modality() const override { return gnss_.modality(); }
   void initialize(const SensorContext& context) override { gnss_.initialize(context); }
-  void consume(const MeasurementData& measurement) override { gnss_.consume(measurement); }
-  Timestamp readyUntil() const override { return gnss_.readyUntil(); }
+  void consume(const MeasurementData& measurement) override {
+    if (const auto* fix = std::get_if<GnssFix>(&measurement)) {
+#ifdef VILOG_BROKEN_TRUSTS_INPUT
+      for (double v : {fix->lat_deg, fix->lon_deg, fix->h_m}) {
+        if (!std::isfinite(v)) poison_ = v;
+      }
+#endif
+#ifdef VILOG_BROKEN_THROWS_ON_OLD_STAMP
+      if (fixes_ > 0 && fix->stamp < last_stamp_) throw std::logic_error("stamps must increase");
+#endif
+      last_stamp_ = std::max(last_stamp_, fix->stamp);
+      ++fixes_;
+    }
+    gnss_.consume(measurement);
+  }
+  Timestamp readyUntil() const override {
+    const Timestamp ready = gnss_.readyUntil();
+#ifdef VILOG_BROKEN_READY_GOES_BACK
+    if (fixes_ == 10 && !went_back_) {
+      went_back_ = true;
+      return std::min(ready, last_stamp_) - fromSeconds(1.0);  // 1 s before the newest fix
+    }
+#endif
+    return ready;
+  }
   Timestamp expectedGap() const override { return gnss_.expectedGap(); }
   void onWorldTransform(const Pose& T_new_old) override { gnss_.onWorldTransform(T_new_old); }
   void onKeyframe(const KeyframeInfo& keyframe) override { gnss_.onKeyframe(keyframe); }
   void emit(WindowBatch& batch) override {
-    RewritingBatch rewriting(batch, handed_);
+    RewritingBatch rewriting(batch, handed_, poison_);
     gnss_.emit(rewriting);
 #ifdef VILOG_BROKEN_MARGINALISED_BLOCK
     if (left_ && !repeated_) {
@@ -115,6 +152,10 @@ class BrokenSensor final : public SensorPlugin {
   std::vector<std::shared_ptr<const Factor>> handed_;
   std::shared_ptr<const Factor> left_;
   bool repeated_ = false;
+  double poison_ = 0.0;
+  int fixes_ = 0;
+  Timestamp last_stamp_ = 0;
+  mutable bool went_back_ = false;
 };
 
 }  // namespace vilog::conformance_test

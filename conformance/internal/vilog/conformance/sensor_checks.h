@@ -62,6 +62,16 @@ struct SensorCheckOptions {
 ///   sensor.deterministic      the second run is bit-identical to the first: every factor
 ///                             (keyframe, blocks, residual and Jacobians at the estimate and at
 ///                             the truth), every readyUntil() and report() value.
+///   sensor.bad_input.nan, .inf, .empty, .out_of_order   one more run each, in which the sensors
+///                             under test are handed bad copies of their measurements now and
+///                             then (a NaN or an Inf value, nothing in it, the previous
+///                             measurement again after the current one: see input_faults.h),
+///                             besides the good ones: each must be dropped (or kept harmlessly)
+///                             or refused with an InputError, never throw anything else; the run
+///                             reaches its end, every factor the sensor hands over stays finite
+///                             with every output written, and every state stays finite. SKIP
+///                             when the kind means nothing for the sensor's measurements (an
+///                             empty IMU sample or GNSS fix).
 /// A fixture the kernel refuses (a ConfigError: unknown key, bad value) throws that ConfigError.
 void checkSensor(const SensorCheckOptions& options, Report& report);
 
