@@ -70,6 +70,7 @@ WindowRecord window1() {
   w.factors_before = {{'I', 3}, {'G', 1}, {'P', 1}, {'X', 1}, {'V', 2}};
   w.factors_after = {{'I', 3}, {'G', 0}, {'P', 1}, {'X', 1}, {'V', 0}};
   w.degraded = {{'G', 2, "gnss0"}, {'V', 2, "cam0"}};
+  w.degenerate = {{'L', 1, "lidar0"}, {'L', 2, "lidar0"}};
   w.failed = {'V'};
   w.backend_ms = 2.25;
   // A quaternion of norm 2: written normalised (0, 0, 0.6, 0.8).
@@ -145,9 +146,11 @@ TEST_F(RunOutputsTest, TablesHaveTheExpectedText) {
             "cam0.dt_s=0.0125;imu0.g_norm=9.8 0.1\n");
   EXPECT_EQ(readFile(path("run/topology.csv")),
             "window,newest_stamp,topology,L_before,L_after,V_before,V_after,I_before,I_after,"
-            "G_before,G_after,P_before,P_after,W_before,W_after,other_factors,degraded,failed\n"
-            "0,1403715523.912000000,IG,0,0,0,0,2,2,3,2,1,1,4,4,,G:gnss0@1,\n"
-            "1,1403715524.012000001,I,0,0,2,0,3,3,1,0,1,1,0,0,X:1/1,G:gnss0@2;V:cam0@2,V\n");
+            "G_before,G_after,P_before,P_after,W_before,W_after,other_factors,degraded,failed,"
+            "degenerate\n"
+            "0,1403715523.912000000,IG,0,0,0,0,2,2,3,2,1,1,4,4,,G:gnss0@1,,\n"
+            "1,1403715524.012000001,I,0,0,2,0,3,3,1,0,1,1,0,0,X:1/1,G:gnss0@2;V:cam0@2,V,"
+            "L:lidar0@1;L:lidar0@2\n");
   EXPECT_EQ(readFile(path("run/timing.csv")),
             "window,newest_stamp,backend_ms\n"
             "0,1403715523.912000000,1.5\n"

@@ -767,10 +767,34 @@ void GraphManager::marginalizeOldest(WindowResult& result) {
   if (prior) addFactor(kKernelOwner, prior);
   factors_.forgetCulledUpTo(leaving.id);
   degraded_.erase(degraded_.begin(), degraded_.lower_bound({leaving.id + 1, std::string()}));
+  degenerate_.erase(degenerate_.begin(),
+                    degenerate_.lower_bound({leaving.id + 1, std::string()}));
 }
 
 bool GraphManager::isDegraded(const std::string& sensor, KeyframeId keyframe) const {
   return degraded_.count({keyframe, sensor}) != 0;
+}
+
+void GraphManager::flagDegenerate(const std::string& sensor, KeyframeId keyframe,
+                                  double smallest_eigenvalue) {
+  const Sensor* owner = nullptr;
+  for (const Sensor& s : sensors_) {
+    if (s.name == sensor) owner = &s;
+  }
+  if (owner == nullptr) {
+    warn("flagDegenerate(): no sensor named '" + sensor + "': ignored");
+    return;
+  }
+  if (keyframe == kNoKeyframe || !keyframes_.find(keyframe)) {
+    warn("'" + sensor + "' flagged keyframe " + std::to_string(keyframe) +
+         " degenerate, which is not in the window: ignored");
+    return;
+  }
+  if (!degenerate_.insert({keyframe, sensor}).second) return;
+  degenerate_this_window_.push_back(DegradedPair{owner->modality, keyframe, sensor});
+  debug("window " + std::to_string(window_index_) + ": frame of '" + sensor + "' on keyframe " +
+        std::to_string(keyframe) + " degenerate (smallest eigenvalue " +
+        formatParamNumber(smallest_eigenvalue) + ")");
 }
 
 WindowResult GraphManager::solveWindow() {
@@ -817,6 +841,9 @@ WindowResult GraphManager::solveWindow() {
   record.newest_stamp = keyframes_.newest().stamp;
   record.newest = estimateOf(keyframes_.newest());
   record.topology = topologyOfNewest();
+  std::sort(degenerate_this_window_.begin(), degenerate_this_window_.end());
+  record.degenerate = std::move(degenerate_this_window_);
+  degenerate_this_window_.clear();
 
   while (static_cast<int>(keyframes_.size()) > options_.window) marginalizeOldest(result);
 

@@ -94,6 +94,9 @@ class GraphManager final : public vilog::GraphAccess {
   }
   bool isActive(FactorId id) const override { return factors_.isActive(id); }
   bool isDegraded(const std::string& sensor, KeyframeId keyframe) const override;
+  /// See GraphAccess: recorded in this window's WindowRecord::degenerate (once per frame).
+  void flagDegenerate(const std::string& sensor, KeyframeId keyframe,
+                      double smallest_eigenvalue) override;
   std::optional<CalibrationObservability> calibrationObservability(
       const std::string& sensor) const override;
   WorldFrame worldFrame() const override { return world_; }
@@ -218,6 +221,10 @@ class GraphManager final : public vilog::GraphAccess {
   std::vector<std::unique_ptr<ceres::Manifold>> held_manifolds_;
   // Frames declared degraded (keyframe, sensor), kept until the keyframe leaves the window.
   std::set<std::pair<KeyframeId, std::string>> degraded_;
+  // Frames flagged degenerate (keyframe, sensor), kept until the keyframe leaves the window, and
+  // those flagged since the last window's record (its `degenerate`).
+  std::set<std::pair<KeyframeId, std::string>> degenerate_;
+  std::vector<DegradedPair> degenerate_this_window_;
 };
 
 }  // namespace vilog::kernel

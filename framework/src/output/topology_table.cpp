@@ -16,6 +16,16 @@ bool isFixed(Modality m) {
          std::end(kFixedColumns);
 }
 
+// Frames as "M:sensor@kf" joined with ';'.
+std::string framesText(const std::vector<DegradedPair>& frames) {
+  std::string text;
+  for (const DegradedPair& pair : frames) {
+    if (!text.empty()) text += ';';
+    text += std::string(1, pair.modality) + ':' + pair.sensor + '@' + std::to_string(pair.keyframe);
+  }
+  return text;
+}
+
 int countOf(const std::map<Modality, int>& counts, Modality m) {
   const auto it = counts.find(m);
   return it == counts.end() ? 0 : it->second;
@@ -31,7 +41,7 @@ void TopologyTable::writeHeader() {
   for (const Modality m : columns_) {
     header.text(std::string(1, m) + "_before").text(std::string(1, m) + "_after");
   }
-  header.text("other_factors").text("degraded").text("failed");
+  header.text("other_factors").text("degraded").text("failed").text("degenerate");
   file_.append(header.line());
   header_written_ = true;
 }
@@ -67,18 +77,13 @@ void TopologyTable::add(const WindowRecord& record) {
              std::to_string(countOf(record.factors_after, m));
   }
 
-  std::string degraded;
-  for (const DegradedPair& pair : record.degraded) {
-    if (!degraded.empty()) degraded += ';';
-    degraded += std::string(1, pair.modality) + ':' + pair.sensor + '@' +
-                std::to_string(pair.keyframe);
-  }
+  const std::string degraded = framesText(record.degraded);
   std::string failed;
   for (const Modality m : record.failed) {
     if (!failed.empty()) failed += ';';
     failed += m;
   }
-  row.text(other).text(degraded).text(failed);
+  row.text(other).text(degraded).text(failed).text(framesText(record.degenerate));
   file_.append(row.line());
 }
 

@@ -27,6 +27,8 @@ struct KeyframeEstimate {
 ///   factors_before / factors_after  per modality letter, in the window, before and after the
 ///                     policy's culling.
 ///   degraded          the frames (modality, keyframe, sensor) declared degraded in this window.
+///   degenerate        the frames their sensor flagged degenerate in this window
+///                     (GraphAccess::flagDegenerate: poorly constrained, not inconsistent).
 ///   failed            modalities whose plugin threw in this window.
 ///   backend_ms        the window's solve time (both stages, policy, marginalisation).
 ///   newest            the newest keyframe's estimate after the solve (the realtime output).
@@ -42,6 +44,7 @@ struct WindowRecord {
   std::map<Modality, int> factors_before;
   std::map<Modality, int> factors_after;
   std::vector<DegradedPair> degraded;
+  std::vector<DegradedPair> degenerate;
   std::vector<Modality> failed;
   double backend_ms = 0.0;
   KeyframeEstimate newest;

@@ -46,6 +46,17 @@ class VILOG_API GraphAccess {
   /// factors on that keyframe, so a plugin need not offer them.
   virtual bool isDegraded(const std::string& sensor, KeyframeId keyframe) const = 0;
 
+  /// Says that `sensor`'s frame on `keyframe` is degenerate: its factors constrain the pose
+  /// poorly along some direction (a LiDAR between two parallel walls: its point-to-plane
+  /// information's smallest eigenvalue, in the plugin's scaled units, `smallest_eigenvalue`, is
+  /// below the plugin's bound). Degeneracy is not inconsistency: nothing is culled, the frame's
+  /// factors stay, and the > 50 % rule does not hear of it. The kernel records the frame in the
+  /// `degenerate` column of topology.csv ("L:lidar0@12"), in the row of the window being
+  /// emitted, once per (sensor, keyframe). Call it from emit(); a keyframe not in the window is
+  /// ignored with a warning. The default (a GraphAccess that keeps no topology) ignores it.
+  virtual void flagDegenerate(const std::string& /*sensor*/, KeyframeId /*keyframe*/,
+                              double /*smallest_eigenvalue*/) {}
+
   /// What this window's measurements tell about `sensor`'s calibration (eq. 18: rank, scaled
   /// eigenvalues, the directions the kernel holds in this window), computed after emit() and
   /// before the solve; nothing when the sensor estimates no calibration block or before the
