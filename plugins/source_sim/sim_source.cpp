@@ -14,6 +14,7 @@
 #include "mav_scenario.h"
 #include "urban_scenario.h"
 #include "vilog/errors.h"
+#include "vilog/pose_parameter.h"
 #include "yaml_read.h"
 
 namespace vilog::sim {
@@ -196,7 +197,7 @@ void SimSource::open(const SourceContext& context) {
       x.min_distance_px = readOr<double>(m, "min_distance_px", x.min_distance_px, "source.camera");
       x.darkness = readIntervals(m, "darkness", "source.camera");
       x.loss = readIntervals(m, "loss", "source.camera");
-      if (child(t, "T_b_c")) x.T_b_c = readPose(child(t, "T_b_c"), tpath + ".T_b_c");
+      if (child(t, "T_b_c")) x.T_b_c = readPoseParameter(child(t, "T_b_c"), tpath + ".T_b_c");
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       cameras_.push_back(x);
@@ -217,7 +218,7 @@ void SimSource::open(const SourceContext& context) {
       x.max_range_m = readOr<double>(m, "max_range_m", x.max_range_m, "source.lidar");
       x.range_noise_m = readOr<double>(m, "range_noise_m", x.range_noise_m, "source.lidar");
       x.loss = readIntervals(m, "loss", "source.lidar");
-      if (child(t, "T_b_l")) x.T_b_l = readPose(child(t, "T_b_l"), tpath + ".T_b_l");
+      if (child(t, "T_b_l")) x.T_b_l = readPoseParameter(child(t, "T_b_l"), tpath + ".T_b_l");
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
       lidars_.push_back(x);

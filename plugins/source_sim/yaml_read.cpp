@@ -52,44 +52,6 @@ Intervals readIntervals(const YAML::Node& node, const std::string& key, const st
   return out;
 }
 
-Pose readPose(const YAML::Node& node, const std::string& path) {
-  if (!node.IsMap()) throw ConfigError(path, "{p: [x, y, z], q: [x, y, z, w]} or {matrix: 4x4}");
-  const YAML::Node& cnode = node;
-  if (cnode["matrix"]) {
-    std::vector<double> flat;
-    const YAML::Node m = cnode["matrix"];
-    try {
-      if (m.IsSequence() && m.size() == 4 && m[0].IsSequence()) {
-        for (size_t r = 0; r < 4; ++r) {
-          const auto row = m[r].as<std::vector<double>>();
-          if (row.size() != 4) throw ConfigError(path + ".matrix", "4 rows of 4 numbers");
-          flat.insert(flat.end(), row.begin(), row.end());
-        }
-      } else {
-        flat = m.as<std::vector<double>>();
-      }
-    } catch (const YAML::Exception&) {
-      throw ConfigError(path + ".matrix", "4 rows of 4 numbers or 16 numbers");
-    }
-    if (flat.size() != 16) throw ConfigError(path + ".matrix", "4 rows of 4 numbers or 16 numbers");
-    Eigen::Matrix4d T;
-    for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = flat[i];
-    return Pose::fromMatrix(T);
-  }
-  std::vector<double> p, q;
-  try {
-    p = cnode["p"] ? cnode["p"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
-    q = cnode["q"] ? cnode["q"].as<std::vector<double>>() : std::vector<double>{0, 0, 0, 1};
-  } catch (const YAML::Exception&) {
-    throw ConfigError(path, "{p: [x, y, z], q: [x, y, z, w]}");
-  }
-  if (p.size() != 3) throw ConfigError(path + ".p", "3 numbers");
-  if (q.size() != 4) throw ConfigError(path + ".q", "4 numbers x, y, z, w");
-  Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-  if (!(std::fabs(quat.norm() - 1.0) < 1e-3)) throw ConfigError(path + ".q", "a unit quaternion");
-  return Pose(Eigen::Vector3d(p[0], p[1], p[2]), quat.normalized());
-}
-
 void emitPose(YAML::Emitter& out, const Pose& pose) {
   out << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "p" << YAML::Value << YAML::Flow << YAML::BeginSeq << pose.p.x() << pose.p.y()

@@ -17,9 +17,6 @@ T readOr(const YAML::Node& node, const std::string& key, const T& fallback, cons
 /// Interval lists `[[t0, t1], ...]` (seconds since the scenario start, t0 ≤ t1).
 Intervals readIntervals(const YAML::Node& node, const std::string& key, const std::string& path);
 
-/// A pose given as `{p: [x, y, z], q: [x, y, z, w]}` or `{matrix: 4×4 (rows, or 16 numbers)}`.
-Pose readPose(const YAML::Node& node, const std::string& path);
-
 /// `node[key]` by const access, or an undefined node when node is not a map or the key is
 /// absent or null.
 YAML::Node child(const YAML::Node& node, const std::string& key);
