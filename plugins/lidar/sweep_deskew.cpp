@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
+#include <stdexcept>
 #include <vector>
 
 namespace vilog::lidar {
@@ -28,7 +28,13 @@ SweepSpan sweepSpan(const PointCloud& sweep, double dt_s) {
 }
 
 DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagation,
-                         const Pose& T_b_l, double dt_s) {
+                         const Pose& T_b_l_in, double dt_s) {
+  if (!std::isfinite(dt_s) || !T_b_l_in.p.allFinite() || !T_b_l_in.q.coeffs().allFinite() ||
+      !(T_b_l_in.q.norm() > 0.5)) {
+    throw std::invalid_argument("lidar sweep at stamp " + stampText(sweep.stamp) +
+                                ": non-finite time offset or extrinsic T_b_l");
+  }
+  const Pose T_b_l(T_b_l_in.p, T_b_l_in.q.normalized());
   DeskewResult result;
   const SweepSpan span = sweepSpan(sweep, dt_s);
   result.start = span.start;

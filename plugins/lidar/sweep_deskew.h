@@ -52,7 +52,8 @@ SweepSpan sweepSpan(const PointCloud& sweep, double dt_s);
 /// The points are grouped by time (a spinning LiDAR's column: every ring fires at once), and the
 /// poses of all column times, t_k included, come from one navStatesAt() call. The sweep's points
 /// need not be sorted by time. Only the relative motion over the sweep enters, so an error of
-/// the propagation's anchor (world position, yaw) does not.
+/// the propagation's anchor (world position, yaw) does not. Throws std::invalid_argument
+/// (naming the stamp) for a non-finite dt_s or T_b_l.
 DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagation,
                          const Pose& T_b_l, double dt_s);
 

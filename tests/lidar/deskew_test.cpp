@@ -14,6 +14,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -321,6 +322,11 @@ TEST_F(MavYawTurn, PointOrderDoesNotMatterAndBadTimesAreMarked) {
     ASSERT_EQ(a.z, b.z);
     ASSERT_EQ(a.ring, b.ring);
   }
+  // A non-finite offset or extrinsic is refused, naming the sweep.
+  EXPECT_THROW(deskewSweep(*sweep_, truth, *T_b_l_, std::nan("")), std::invalid_argument);
+  Pose broken = *T_b_l_;
+  broken.p.x() = INFINITY;
+  EXPECT_THROW(deskewSweep(*sweep_, truth, broken, dt_s_), std::invalid_argument);
   // An empty sweep is de-skewed to nothing.
   PointCloud empty;
   empty.stamp = sweep_->stamp;
