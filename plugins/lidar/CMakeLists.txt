@@ -1,0 +1,32 @@
+# lidar: the LiDAR front end (issue 11): rings from elevation for data without them, voxel
+# down-sampling, plane points by local PCA, plane association against another frame's cloud, and
+# a pose-only point-to-plane registration (Ceres, analytic Jacobian) for the real-data tests.
+#
+# Only PCL's common and kdtree components are used, and only in point_index.cpp: its headers
+# (FLANN, Boost) stay out of every header here. These two components need neither VTK nor MPI.
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree)
+
+set(VILOG_LIDAR_FRONTEND_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/scan_files.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_index.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ring_from_elevation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ring_from_scan_order.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/voxel_filter.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/local_plane.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plane_points.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plane_association.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_residual.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_registration.cpp)
+# The classes, compiled once with a plugin's flags: linked by the plugin (when it exists) and by
+# the tests and benchmarks (tests/lidar).
+vilog_add_plugin_objects(vilog_lidar_frontend
+  SOURCES ${VILOG_LIDAR_FRONTEND_SOURCES}
+  LIBRARIES Eigen3::Eigen Ceres::ceres)
+target_include_directories(vilog_lidar_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# PCL only where it is used: point_index.cpp includes it; its libraries reach whoever links the
+# objects (PUBLIC), its include folders and definitions stay private.
+target_include_directories(vilog_lidar_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(vilog_lidar_frontend PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(vilog_lidar_frontend PUBLIC ${PCL_LIBRARIES})
+
+include(factor.cmake OPTIONAL)

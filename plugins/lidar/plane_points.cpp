@@ -1,0 +1,66 @@
+#include "plane_points.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "local_plane.h"
+#include "point_index.h"
+
+namespace vilog::lidar {
+
+PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& index,
+                                    const PlanePointOptions& options) {
+  if (options.neighbours < 3 || options.min_neighbours < 3 || options.stride < 1 ||
+      options.min_rings < 1 || !(options.max_neighbour_distance_m > 0))
+    throw std::invalid_argument("extractPlanePoints: neighbours and min_neighbours must be >= 3, "
+                                "stride and min_rings >= 1, max_neighbour_distance_m > 0");
+  if (index.size() != cloud.points.size())
+    throw std::invalid_argument("extractPlanePoints: the index holds " + std::to_string(index.size()) +
+                                " points, the cloud " + std::to_string(cloud.points.size()));
+  PlanePointResult result;
+  std::vector<int> neighbours;
+  std::vector<float> squared;
+  std::vector<std::uint16_t> rings;
+  for (std::size_t i = 0; i < cloud.points.size(); i += static_cast<std::size_t>(options.stride)) {
+    ++result.tested;
+    const LidarPoint& p = cloud.points[i];
+    const int found = index.nearest(Eigen::Vector3f(p.x, p.y, p.z), options.neighbours,
+                                    static_cast<float>(options.max_neighbour_distance_m), neighbours, squared);
+    if (found < options.min_neighbours) {
+      ++result.too_few_neighbours;
+      continue;
+    }
+    rings.clear();
+    for (int k : neighbours) rings.push_back(cloud.points[static_cast<std::size_t>(k)].ring);
+    std::sort(rings.begin(), rings.end());
+    const auto distinct = std::unique(rings.begin(), rings.end()) - rings.begin();
+    if (distinct < options.min_rings) {
+      ++result.one_ring;
+      continue;
+    }
+    const LocalPlane plane = fitLocalPlane(cloud, neighbours);
+    if (plane.sigma_m > options.max_sigma_m || plane.planarity < options.min_planarity) {
+      ++result.not_planar;
+      continue;
+    }
+    PlanePoint out;
+    out.p_l = Eigen::Vector3d(p.x, p.y, p.z);
+    out.n_l = plane.normal;
+    out.d = plane.d;
+    out.planarity = plane.planarity;
+    out.sigma_m = plane.sigma_m;
+    out.ring = p.ring;
+    out.time_offset_s = p.time_offset_s;
+    out.index = static_cast<std::uint32_t>(i);
+    result.points.push_back(out);
+  }
+  return result;
+}
+
+PlanePointResult extractPlanePoints(const PointCloud& cloud, const PlanePointOptions& options) {
+  const PointIndex index(cloud);
+  return extractPlanePoints(cloud, index, options);
+}
+
+}  // namespace vilog::lidar

@@ -1,0 +1,67 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vilog/measurements/point_cloud.h"
+
+namespace vilog::lidar {
+
+class PointIndex;
+
+/// A point of a sweep that lies on a local plane, in the sweep's LiDAR frame l.
+///   p_l             the measured point.
+///   n_l, d          the plane of its neighbours: n·x + d = 0, n towards the sensor.
+///   planarity       (√λ1 − √λ0) / √λ2 of the neighbours' scatter.
+///   sigma_m         √λ0: the neighbours' spread off the plane.
+///   ring, time_offset_s, index   of the point (index into the cloud it was found in).
+struct PlanePoint {
+  Eigen::Vector3d p_l = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_l = Eigen::Vector3d::UnitZ();
+  double d = 0;
+  double planarity = 0;
+  double sigma_m = 0;
+  std::uint16_t ring = 0;
+  float time_offset_s = 0.f;
+  std::uint32_t index = 0;
+};
+
+/// Which points are plane points.
+///   neighbours                 k of the k nearest neighbours (the point itself included).
+///   min_neighbours             fewer found within max_neighbour_distance_m: not a plane point.
+///   max_neighbour_distance_m   neighbours farther away are not used.
+///   min_rings                  the neighbours must come from at least this many rings: one
+///                              ring's neighbours are collinear (a scan line), their "plane" is
+///                              any plane through the line.
+///   max_sigma_m                largest spread off the plane (√λ0).
+///   min_planarity              smallest (√λ1 − √λ0) / √λ2.
+///   stride                     test every stride-th point only.
+struct PlanePointOptions {
+  int neighbours = 10;
+  int min_neighbours = 6;
+  double max_neighbour_distance_m = 1.0;
+  int min_rings = 2;
+  double max_sigma_m = 0.03;
+  double min_planarity = 0.5;
+  int stride = 1;
+};
+
+/// The plane points and why the others were not.
+struct PlanePointResult {
+  std::vector<PlanePoint> points;
+  int tested = 0;
+  int too_few_neighbours = 0;
+  int one_ring = 0;      // neighbours from fewer than min_rings rings
+  int not_planar = 0;    // spread or planarity outside the bounds
+};
+
+/// Plane points of `cloud` (rings set) by PCA of each tested point's nearest neighbours found
+/// with `index` (built on the same cloud). Throws std::invalid_argument on options that are
+/// not positive or an index of another size.
+PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& index,
+                                    const PlanePointOptions& options = {});
+/// The same with an index built here.
+PlanePointResult extractPlanePoints(const PointCloud& cloud, const PlanePointOptions& options = {});
+
+}  // namespace vilog::lidar

@@ -1,0 +1,19 @@
+# Tests of the LiDAR front end (plugins/lidar, the vilog_lidar_frontend objects): rings from
+# elevation, voxel filter, plane points, plane association, the point-to-plane residual and the
+# registration, on synthetic scenes and on the real scans of ../shared/data/lidar.
+vilog_add_test(test_lidar
+  SOURCES ring_from_elevation_test.cpp voxel_filter_test.cpp plane_points_test.cpp
+          plane_association_test.cpp point_to_plane_residual_test.cpp
+          point_to_plane_registration_test.cpp
+  LIBRARIES vilog_lidar_frontend)
+target_include_directories(test_lidar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Google Benchmark of the front end per sweep (not a ctest): build target lidar_benchmark, run
+# bin/lidar_benchmark --benchmark_repetitions=5.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
+  add_executable(lidar_benchmark lidar_benchmark.cpp)
+  target_include_directories(lidar_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(lidar_benchmark PRIVATE vilog_lidar_frontend benchmark::benchmark vilog_compile_options)
+  target_compile_definitions(lidar_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
+endif()
