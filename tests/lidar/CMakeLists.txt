@@ -4,7 +4,7 @@
 vilog_add_test(test_lidar
   SOURCES ring_from_elevation_test.cpp voxel_filter_test.cpp plane_points_test.cpp
           plane_association_test.cpp point_to_plane_residual_test.cpp
-          point_to_plane_registration_test.cpp
+          point_to_plane_registration_test.cpp scan_files_test.cpp
   LIBRARIES vilog_lidar_frontend)
 target_include_directories(test_lidar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

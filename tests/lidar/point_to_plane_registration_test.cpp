@@ -108,6 +108,15 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
   EXPECT_TRUE(result.converged);
   EXPECT_LT(error.p.norm(), 0.05);
   EXPECT_LT(so3::log(error.q).norm(), 1.0 * kDeg);
+
+  // Backward, as fast_gicp's test also does: the target onto the source, inverted.
+  const PlaneMap source_map(source.filtered);
+  const RegistrationResult backward = registerPointToPlane(target.planes, source_map, Pose{});
+  const Pose backward_error = T_target_source_ref.inverse() * backward.T_target_source.inverse();
+  std::printf("fast_gicp pair backward: error %.4f m, %.3f deg\n", backward_error.p.norm(), so3::log(backward_error.q).norm() / kDeg);
+  EXPECT_TRUE(backward.converged);
+  EXPECT_LT(backward_error.p.norm(), 0.05);
+  EXPECT_LT(so3::log(backward_error.q).norm(), 1.0 * kDeg);
 }
 
 TEST(PointToPlaneRegistration, KittiPairNearTheReferenceIcp) {

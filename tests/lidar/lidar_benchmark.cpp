@@ -1,0 +1,57 @@
+// Google Benchmark of the LiDAR front end per sweep (rings from elevation, voxel filter, plane
+// points) on the real scans and on a synthetic 16 × 1024 sweep; the argument is the plane-point
+// stride (1: every voxel point is a candidate, 4: every fourth). Run:
+//   ./build/bin/lidar_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "lidar_test_scene.h"
+#include "plane_points.h"
+#include "ring_from_elevation.h"
+#include "scan_files.h"
+#include "voxel_filter.h"
+
+namespace vilog::lidar {
+namespace {
+
+void runFrontEnd(benchmark::State& state, const PointCloud& raw, const RingFromElevationOptions& rings) {
+  std::size_t planes = 0;
+  for (auto _ : state) {
+    PointCloud cloud = raw;
+    assignRingsFromElevation(cloud, rings);
+    const PointCloud filtered = voxelFilter(cloud, VoxelFilterOptions{});
+    PlanePointOptions options;
+    options.stride = static_cast<int>(state.range(0));
+    const PlanePointResult result = extractPlanePoints(filtered, options);
+    planes = result.points.size();
+    benchmark::DoNotOptimize(planes);
+  }
+  state.counters["points"] = static_cast<double>(raw.points.size());
+  state.counters["plane_points"] = static_cast<double>(planes);
+  state.counters["stride"] = static_cast<double>(state.range(0));
+  // Per input point: the figure to scale to a 16 × 1024 sweep.
+  state.counters["per_point"] = benchmark::Counter(static_cast<double>(raw.points.size()),
+                                                   benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_FrontEndKitti(benchmark::State& state) {
+  static const PointCloud raw = readKittiBin(test::sharedData("lidar/kitti_hdl64_patchworkpp/000000.bin"));
+  runFrontEnd(state, raw, test::kittiRingOptions());
+}
+BENCHMARK(BM_FrontEndKitti)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_FrontEndFastGicp(benchmark::State& state) {
+  static const PointCloud raw = readPcd(test::sharedData("lidar/fast_gicp_pair/251370668.pcd"));
+  runFrontEnd(state, raw, RingFromElevationOptions{});
+}
+BENCHMARK(BM_FrontEndFastGicp)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+// A synthetic 16 × 1024 sweep of a box room (rings re-derived from elevation like real data).
+void BM_FrontEndSynthetic16x1024(benchmark::State& state) {
+  static const PointCloud raw = test::scanRoom(test::BoxRoom{}, Pose{}, test::beams(16, -15, 15), 1024, 0.01);
+  runFrontEnd(state, raw, RingFromElevationOptions{});
+}
+BENCHMARK(BM_FrontEndSynthetic16x1024)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vilog::lidar
+BENCHMARK_MAIN();
