@@ -30,3 +30,11 @@ target_compile_definitions(vilog_lidar_frontend PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vilog_lidar_frontend PUBLIC ${PCL_LIBRARIES})
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/factor.cmake)
+
+# The sensor plugin itself: options and the SensorPlugin over the front end and the factor.
+vilog_add_plugin_objects(vilog_plugin_lidar_objects
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lidar_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lidar_plugin.cpp
+  LIBRARIES vilog_lidar_frontend vilog_lidar_factor yaml-cpp Eigen3::Eigen)
+target_include_directories(vilog_plugin_lidar_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+vilog_add_plugin(vilog_plugin_lidar SOURCES plugin.cpp
+  OBJECTS vilog_plugin_lidar_objects vilog_lidar_frontend vilog_lidar_factor)

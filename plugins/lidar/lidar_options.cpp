@@ -1,0 +1,170 @@
+#include "lidar_options.h"
+
+#include "vilog/errors.h"
+#include "vilog/pose_parameter.h"
+
+namespace vilog::lidar {
+namespace {
+
+std::string joinKey(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+// `params[key]` by const access (yaml-cpp 0.7's non-const operator[] inserts keys).
+YAML::Node child(const YAML::Node& params, const std::string& key) {
+  if (!params || !params.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& c = params;
+  return c[key];
+}
+
+template <class T>
+T read(const YAML::Node& params, const std::string& key, T fallback, const std::string& prefix) {
+  const YAML::Node node = child(params, key);
+  if (!node || node.IsNull()) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(joinKey(prefix, key), "a value of the declared type");
+  }
+}
+
+}  // namespace
+
+ParamSchema lidarParameters() {
+  return {
+      ParamSpec::real("rate_hz", "nominal sweep rate (informational)")
+          .withDefault("10.0")
+          .greaterThan(0.0)
+          .range(0.0, 1000.0)
+          .unit("Hz"),
+      ParamSpec::any("T_b_l",
+                     "LiDAR to body (IMU) extrinsic: {p: [x, y, z], q: [x, y, z, w]} or "
+                     "{matrix: 4x4}; the initial guess when estimated")
+          .required(),
+      ParamSpec::boolean("estimate_extrinsic",
+                         "estimate T_b_l online as block calib/<sensor>/extrinsic")
+          .withDefault("true"),
+      ParamSpec::real("extrinsic_sigma_m", "prior standard deviation of T_b_l's translation")
+          .withDefault("0.05")
+          .greaterThan(0.0)
+          .range(0.0, 10.0)
+          .unit("m"),
+      ParamSpec::real("extrinsic_sigma_deg", "prior standard deviation of T_b_l's rotation")
+          .withDefault("2.0")
+          .greaterThan(0.0)
+          .range(0.0, 180.0)
+          .unit("deg"),
+      ParamSpec::map("dt", "LiDAR clock offset, t_true = t_stamp + dt",
+                     {ParamSpec::real("init_s", "initial value (the constant when not estimated)")
+                          .withDefault("0.0")
+                          .range(-1.0, 1.0)
+                          .unit("s"),
+                      ParamSpec::boolean("estimate", "estimate it as block calib/<sensor>/dt")
+                          .withDefault("false")})
+          .withDefault("{}"),
+      ParamSpec::real("dt_sigma_s", "prior standard deviation of an estimated dt")
+          .withDefault("0.02")
+          .greaterThan(0.0)
+          .range(0.0, 1.0)
+          .unit("s"),
+      ParamSpec::integer("keyframe_every", "every k-th sweep requests a keyframe at its start")
+          .withDefault("1")
+          .range(1, 1000),
+      ParamSpec::real("keyframe_tolerance_s",
+                      "a keyframe within this of a sweep's start is reused, else one is made")
+          .withDefault("0.002")
+          .range(0.0, 0.1)
+          .unit("s"),
+      ParamSpec::real("min_range_m", "returns closer than this are dropped (the platform)")
+          .withDefault("1.0")
+          .range(0.0, 1000.0)
+          .unit("m"),
+      ParamSpec::real("max_range_m", "returns farther than this are dropped")
+          .withDefault("80.0")
+          .greaterThan(0.0)
+          .range(0.0, 10000.0)
+          .unit("m"),
+      ParamSpec::real("voxel_m", "voxel of each keyframe's de-skewed map")
+          .withDefault("0.4")
+          .greaterThan(0.0)
+          .range(0.0, 10.0)
+          .unit("m"),
+      ParamSpec::real("plane_voxel_m", "at most one plane point per voxel of this size")
+          .withDefault("1.0")
+          .greaterThan(0.0)
+          .range(0.0, 100.0)
+          .unit("m"),
+      ParamSpec::integer("plane_neighbours", "neighbours of a local plane fit (PCA)")
+          .withDefault("8")
+          .range(3, 100),
+      ParamSpec::real("plane_max_distance_m",
+                      "largest distance of a neighbour from its fitted plane")
+          .withDefault("0.05")
+          .greaterThan(0.0)
+          .range(0.0, 10.0)
+          .unit("m"),
+      ParamSpec::integer("max_points_per_pair",
+                         "point-to-plane factors of one keyframe against one earlier keyframe")
+          .withDefault("150")
+          .range(1, 100000),
+      ParamSpec::real("point_sigma_m", "standard deviation of a point-to-plane distance")
+          .withDefault("0.05")
+          .greaterThan(0.0)
+          .range(0.0, 10.0)
+          .unit("m"),
+      ParamSpec::integer("pairs_back", "earlier LiDAR keyframes each keyframe is matched against")
+          .withDefault("2")
+          .range(1, 10),
+      ParamSpec::real("degenerate_min_eigenvalue",
+                      "a keyframe whose point-to-plane information (rotation scaled by "
+                      "degenerate_length_m) has a smallest eigenvalue below this is flagged "
+                      "degenerate in topology.csv")
+          .withDefault("50.0")
+          .range(0.0, 1e12),
+      ParamSpec::real("degenerate_length_m", "the lever that puts rotation in metres")
+          .withDefault("10.0")
+          .greaterThan(0.0)
+          .range(0.0, 1000.0)
+          .unit("m"),
+  };
+}
+
+std::string lidarExampleParameters() {
+  return "{T_b_l: {p: [0.042, -0.018, -0.063], q: [0.0, 0.0, 0.0, 1.0]}, dt: {init_s: 0.0, "
+         "estimate: true}, max_points_per_pair: 100}";
+}
+
+LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefix) {
+  LidarOptions o;
+  o.rate_hz = read(params, "rate_hz", o.rate_hz, prefix);
+  const YAML::Node T = child(params, "T_b_l");
+  if (!T || T.IsNull()) throw ConfigError(joinKey(prefix, "T_b_l"), "the LiDAR extrinsic T_b_l");
+  o.T_b_l = readPoseParameter(T, joinKey(prefix, "T_b_l"));
+  o.estimate_extrinsic = read(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
+  o.extrinsic_sigma_m = read(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
+  o.extrinsic_sigma_deg = read(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
+  const YAML::Node dt = child(params, "dt");
+  o.dt_init_s = read(dt, "init_s", o.dt_init_s, joinKey(prefix, "dt"));
+  o.estimate_dt = read(dt, "estimate", o.estimate_dt, joinKey(prefix, "dt"));
+  o.dt_sigma_s = read(params, "dt_sigma_s", o.dt_sigma_s, prefix);
+  o.keyframe_every = read(params, "keyframe_every", o.keyframe_every, prefix);
+  o.keyframe_tolerance_s = read(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
+  o.min_range_m = read(params, "min_range_m", o.min_range_m, prefix);
+  o.max_range_m = read(params, "max_range_m", o.max_range_m, prefix);
+  if (!(o.min_range_m < o.max_range_m)) {
+    throw ConfigError(joinKey(prefix, "max_range_m"), "more than min_range_m");
+  }
+  o.voxel_m = read(params, "voxel_m", o.voxel_m, prefix);
+  o.plane_voxel_m = read(params, "plane_voxel_m", o.plane_voxel_m, prefix);
+  o.plane_neighbours = read(params, "plane_neighbours", o.plane_neighbours, prefix);
+  o.plane_max_distance_m = read(params, "plane_max_distance_m", o.plane_max_distance_m, prefix);
+  o.max_points_per_pair = read(params, "max_points_per_pair", o.max_points_per_pair, prefix);
+  o.point_sigma_m = read(params, "point_sigma_m", o.point_sigma_m, prefix);
+  o.pairs_back = read(params, "pairs_back", o.pairs_back, prefix);
+  o.degenerate_min_eigenvalue =
+      read(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
+  o.degenerate_length_m = read(params, "degenerate_length_m", o.degenerate_length_m, prefix);
+  return o;
+}
+
+}  // namespace vilog::lidar
