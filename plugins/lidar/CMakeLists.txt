@@ -29,4 +29,5 @@ target_include_directories(vilog_lidar_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIR
 target_compile_definitions(vilog_lidar_frontend PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vilog_lidar_frontend PUBLIC ${PCL_LIBRARIES})
 
-include(factor.cmake OPTIONAL)
+# The PCL-free estimator pieces (de-skew, factor, correspondence book): vilog_lidar_factor.
+include(${CMAKE_CURRENT_SOURCE_DIR}/factor.cmake)

@@ -17,3 +17,6 @@ if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
   target_link_libraries(lidar_benchmark PRIVATE vilog_lidar_frontend benchmark::benchmark vilog_compile_options)
   target_compile_definitions(lidar_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
 endif()
+
+# The PCL-free pieces: test_lidar_factor, test_lidar_deskew.
+include(${CMAKE_CURRENT_SOURCE_DIR}/factor_tests.cmake)
