@@ -13,11 +13,12 @@
 namespace vilog::lidar {
 namespace {
 
-void runFrontEnd(benchmark::State& state, const PointCloud& raw, const RingFromElevationOptions& rings) {
+// rings: derive them from elevation (data without rings), or nullptr: the cloud has them.
+void runFrontEnd(benchmark::State& state, const PointCloud& raw, const RingFromElevationOptions* rings) {
   std::size_t planes = 0;
   for (auto _ : state) {
     PointCloud cloud = raw;
-    assignRingsFromElevation(cloud, rings);
+    if (rings) assignRingsFromElevation(cloud, *rings);
     const PointCloud filtered = voxelFilter(cloud, VoxelFilterOptions{});
     PlanePointOptions options;
     options.stride = static_cast<int>(state.range(0));
@@ -35,22 +36,32 @@ void runFrontEnd(benchmark::State& state, const PointCloud& raw, const RingFromE
 
 void BM_FrontEndKitti(benchmark::State& state) {
   static const PointCloud raw = readKittiBin(test::sharedData("lidar/kitti_hdl64_patchworkpp/000000.bin"));
-  runFrontEnd(state, raw, test::kittiRingOptions());
+  const RingFromElevationOptions rings = test::kittiRingOptions();
+  runFrontEnd(state, raw, &rings);
 }
 BENCHMARK(BM_FrontEndKitti)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 void BM_FrontEndFastGicp(benchmark::State& state) {
   static const PointCloud raw = readPcd(test::sharedData("lidar/fast_gicp_pair/251370668.pcd"));
-  runFrontEnd(state, raw, RingFromElevationOptions{});
+  const RingFromElevationOptions rings;
+  runFrontEnd(state, raw, &rings);
 }
 BENCHMARK(BM_FrontEndFastGicp)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // A synthetic 16 × 1024 sweep of a box room (rings re-derived from elevation like real data).
 void BM_FrontEndSynthetic16x1024(benchmark::State& state) {
   static const PointCloud raw = test::scanRoom(test::BoxRoom{}, Pose{}, test::beams(16, -15, 15), 1024, 0.01);
-  runFrontEnd(state, raw, RingFromElevationOptions{});
+  const RingFromElevationOptions rings;
+  runFrontEnd(state, raw, &rings);
 }
 BENCHMARK(BM_FrontEndSynthetic16x1024)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+// The same sweep with its rings as the simulator gives them: voxel filter and plane points only.
+void BM_FrontEndSynthetic16x1024WithRings(benchmark::State& state) {
+  static const PointCloud raw = test::scanRoom(test::BoxRoom{}, Pose{}, test::beams(16, -15, 15), 1024, 0.01);
+  runFrontEnd(state, raw, nullptr);
+}
+BENCHMARK(BM_FrontEndSynthetic16x1024WithRings)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vilog::lidar
