@@ -23,7 +23,10 @@ LocalPlane fitLocalPlane(const PointCloud& cloud, const std::vector<int>& indice
     scatter.noalias() += e * e.transpose();
   }
   scatter /= static_cast<double>(indices.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);  // ascending eigenvalues
+  // Closed form for 3 × 3 (ascending eigenvalues): several times cheaper than the iterative
+  // solver, and accurate enough in double for a plane's normal.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter);
   plane.eigenvalues = eig.eigenvalues().cwiseMax(0.0);
   plane.normal = eig.eigenvectors().col(0).normalized();
   if (plane.normal.dot(plane.centroid) > 0) plane.normal = -plane.normal;
