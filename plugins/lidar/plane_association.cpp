@@ -15,8 +15,10 @@ PlaneMap::~PlaneMap() = default;
 
 std::optional<FittedPlane> PlaneMap::fitPlane(const Eigen::Vector3d& p_j, const PlaneFitOptions& options) const {
   if (options.neighbours < 3) throw std::invalid_argument("PlaneMap::fitPlane: neighbours must be >= 3");
-  thread_local std::vector<int> indices;
-  thread_local std::vector<float> squared;
+  // Local buffers, not thread_local ones: a plugin library with thread_local destructors cannot
+  // be unloaded while the thread lives.
+  std::vector<int> indices;
+  std::vector<float> squared;
   const int found = index_->nearest(p_j.cast<float>(), options.neighbours,
                                     static_cast<float>(options.max_neighbour_distance_m), indices, squared);
   if (found < options.neighbours) return std::nullopt;
