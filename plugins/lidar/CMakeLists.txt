@@ -16,7 +16,8 @@ set(VILOG_LIDAR_FRONTEND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_association.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_residual.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_registration.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_registration.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/front_end.cpp)
 # The classes, compiled once with a plugin's flags: linked by the plugin (when it exists) and by
 # the tests and benchmarks (tests/lidar).
 vilog_add_plugin_objects(vilog_lidar_frontend

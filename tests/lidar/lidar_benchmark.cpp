@@ -4,6 +4,7 @@
 //   ./build/bin/lidar_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "front_end.h"
 #include "lidar_test_scene.h"
 #include "plane_points.h"
 #include "ring_from_elevation.h"
@@ -16,14 +17,12 @@ namespace {
 // rings: derive them from elevation (data without rings), or nullptr: the cloud has them.
 void runFrontEnd(benchmark::State& state, const PointCloud& raw, const RingFromElevationOptions* rings) {
   std::size_t planes = 0;
+  FrontEndOptions options;
+  if (rings) options.rings_from_elevation = *rings;
+  options.planes.stride = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    PointCloud cloud = raw;
-    if (rings) assignRingsFromElevation(cloud, *rings);
-    const PointCloud filtered = voxelFilter(cloud, VoxelFilterOptions{});
-    PlanePointOptions options;
-    options.stride = static_cast<int>(state.range(0));
-    const PlanePointResult result = extractPlanePoints(filtered, options);
-    planes = result.points.size();
+    const FrontEndSweep sweep = runFrontEnd(raw, options);
+    planes = sweep.plane_points.size();
     benchmark::DoNotOptimize(planes);
   }
   state.counters["points"] = static_cast<double>(raw.points.size());

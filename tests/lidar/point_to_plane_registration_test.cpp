@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "lidar_test_scene.h"
+#include "front_end.h"
 #include "plane_points.h"
 #include "point_to_plane_residual.h"
 #include "ring_from_elevation.h"
@@ -21,20 +22,11 @@ constexpr double kDeg = M_PI / 180.0;
 
 double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return so3::log(a.inverse() * b).norm(); }
 
-// The front end of one real sweep: rings from elevation, voxel filter, plane points.
-struct Frame {
-  PointCloud filtered;
-  std::vector<PlanePoint> planes;
-};
-
-Frame frontEnd(PointCloud cloud, double leaf_m, const RingFromElevationOptions& rings) {
-  assignRingsFromElevation(cloud, rings);
-  VoxelFilterOptions voxel;
-  voxel.leaf_m = leaf_m;
-  Frame f;
-  f.filtered = voxelFilter(cloud, voxel);
-  f.planes = extractPlanePoints(f.filtered).points;
-  return f;
+// The front end of one real sweep: rings from elevation, 0.2 m voxels, plane points.
+FrontEndSweep frontEnd(PointCloud cloud, const RingFromElevationOptions& rings) {
+  FrontEndOptions options;
+  options.rings_from_elevation = rings;
+  return runFrontEnd(std::move(cloud), options);
 }
 
 TEST(PointToPlaneRegistration, ResidualVanishesAtTheTruthOnASyntheticScene) {
@@ -89,8 +81,8 @@ TEST(PointToPlaneRegistration, ResidualVanishesAtTheTruthOnASyntheticScene) {
 
 TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
   const std::string dir = test::sharedData("lidar/fast_gicp_pair/");
-  const Frame source = frontEnd(readPcd(dir + "251371071.pcd"), 0.2, RingFromElevationOptions{});
-  const Frame target = frontEnd(readPcd(dir + "251370668.pcd"), 0.2, RingFromElevationOptions{});
+  const FrontEndSweep source = frontEnd(readPcd(dir + "251371071.pcd"), RingFromElevationOptions{});
+  const FrontEndSweep target = frontEnd(readPcd(dir + "251370668.pcd"), RingFromElevationOptions{});
   std::ifstream in(dir + "relative.txt");
   ASSERT_TRUE(in) << dir << "relative.txt";
   Eigen::Matrix4d M;
@@ -99,7 +91,7 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
   const Pose T_target_source_ref = Pose::fromMatrix(M);
 
   const PlaneMap map(target.filtered);
-  const RegistrationResult result = registerPointToPlane(source.planes, map, Pose{});
+  const RegistrationResult result = registerPointToPlane(source.plane_points, map, Pose{});
   const Pose error = T_target_source_ref.inverse() * result.T_target_source;
   std::printf("fast_gicp pair: p = (%.4f, %.4f, %.4f), error %.4f m, %.3f deg, %d pairs, %d rounds\n",
               result.T_target_source.p.x(), result.T_target_source.p.y(), result.T_target_source.p.z(),
@@ -111,7 +103,7 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
 
   // Backward, as fast_gicp's test also does: the target onto the source, inverted.
   const PlaneMap source_map(source.filtered);
-  const RegistrationResult backward = registerPointToPlane(target.planes, source_map, Pose{});
+  const RegistrationResult backward = registerPointToPlane(target.plane_points, source_map, Pose{});
   const Pose backward_error = T_target_source_ref.inverse() * backward.T_target_source.inverse();
   std::printf("fast_gicp pair backward: error %.4f m, %.3f deg\n", backward_error.p.norm(), so3::log(backward_error.q).norm() / kDeg);
   EXPECT_TRUE(backward.converged);
@@ -121,10 +113,10 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
 
 TEST(PointToPlaneRegistration, KittiPairNearTheReferenceIcp) {
   const std::string dir = test::sharedData("lidar/kitti_hdl64_patchworkpp/");
-  const Frame source = frontEnd(readKittiBin(dir + "000001.bin"), 0.2, test::kittiRingOptions());
-  const Frame target = frontEnd(readKittiBin(dir + "000000.bin"), 0.2, test::kittiRingOptions());
+  const FrontEndSweep source = frontEnd(readKittiBin(dir + "000001.bin"), test::kittiRingOptions());
+  const FrontEndSweep target = frontEnd(readKittiBin(dir + "000000.bin"), test::kittiRingOptions());
   const PlaneMap map(target.filtered);
-  const RegistrationResult result = registerPointToPlane(source.planes, map, Pose{});
+  const RegistrationResult result = registerPointToPlane(source.plane_points, map, Pose{});
   const Eigen::Vector3d yaw_pitch_roll = so3::yawPitchRoll(result.T_target_source.q.toRotationMatrix());
   std::printf("KITTI pair: p = (%.4f, %.4f, %.4f), ypr (%.3f, %.3f, %.3f) deg, %d pairs, %d rounds\n",
               result.T_target_source.p.x(), result.T_target_source.p.y(), result.T_target_source.p.z(),

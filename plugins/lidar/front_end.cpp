@@ -1,0 +1,15 @@
+#include "front_end.h"
+
+#include <utility>
+
+namespace vilog::lidar {
+
+FrontEndSweep runFrontEnd(PointCloud sweep, const FrontEndOptions& options) {
+  if (options.rings_from_elevation) assignRingsFromElevation(sweep, *options.rings_from_elevation);
+  FrontEndSweep out;
+  out.filtered = voxelFilter(sweep, options.voxel);
+  out.plane_points = extractPlanePoints(out.filtered, options.planes).points;
+  return out;
+}
+
+}  // namespace vilog::lidar
