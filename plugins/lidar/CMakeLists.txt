@@ -16,7 +16,8 @@ set(VILOG_LIDAR_FRONTEND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_association.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_residual.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_registration.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_registration.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/front_end.cpp)
 # The classes, compiled once with a plugin's flags: linked by the plugin (when it exists) and by
 # the tests and benchmarks (tests/lidar).
 vilog_add_plugin_objects(vilog_lidar_frontend
@@ -29,8 +30,8 @@ target_include_directories(vilog_lidar_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIR
 target_compile_definitions(vilog_lidar_frontend PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vilog_lidar_frontend PUBLIC ${PCL_LIBRARIES})
 
+# The PCL-free estimator pieces (de-skew, factor, correspondence book): vilog_lidar_factor.
 include(${CMAKE_CURRENT_SOURCE_DIR}/factor.cmake)
-
 # The sensor plugin itself: options and the SensorPlugin over the front end and the factor.
 vilog_add_plugin_objects(vilog_plugin_lidar_objects
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lidar_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lidar_plugin.cpp

@@ -18,5 +18,5 @@ if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
   target_compile_definitions(lidar_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
 endif()
 
-# The PCL-free pieces: the factor, the de-skew, the correspondence book.
+# The PCL-free pieces: test_lidar_factor, test_lidar_deskew.
 include(${CMAKE_CURRENT_SOURCE_DIR}/factor_tests.cmake)
