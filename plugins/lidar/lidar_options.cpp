@@ -97,6 +97,13 @@ ParamSchema lidarParameters() {
       ParamSpec::integer("plane_neighbours", "neighbours of a local plane fit (PCA)")
           .withDefault("8")
           .range(3, 100),
+      ParamSpec::real("plane_search_m",
+                      "neighbours of a plane fit are searched this far (a far surface's rings are "
+                      "metres apart)")
+          .withDefault("4.0")
+          .greaterThan(0.0)
+          .range(0.0, 100.0)
+          .unit("m"),
       ParamSpec::real("plane_max_distance_m",
                       "largest distance of a neighbour from its fitted plane")
           .withDefault("0.05")
@@ -105,7 +112,7 @@ ParamSchema lidarParameters() {
           .unit("m"),
       ParamSpec::integer("max_points_per_pair",
                          "point-to-plane factors of one keyframe against one earlier keyframe")
-          .withDefault("150")
+          .withDefault("50")
           .range(1, 100000),
       ParamSpec::real("point_sigma_m", "standard deviation of a point-to-plane distance")
           .withDefault("0.05")
@@ -157,6 +164,7 @@ LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefi
   o.voxel_m = read(params, "voxel_m", o.voxel_m, prefix);
   o.plane_voxel_m = read(params, "plane_voxel_m", o.plane_voxel_m, prefix);
   o.plane_neighbours = read(params, "plane_neighbours", o.plane_neighbours, prefix);
+  o.plane_search_m = read(params, "plane_search_m", o.plane_search_m, prefix);
   o.plane_max_distance_m = read(params, "plane_max_distance_m", o.plane_max_distance_m, prefix);
   o.max_points_per_pair = read(params, "max_points_per_pair", o.max_points_per_pair, prefix);
   o.point_sigma_m = read(params, "point_sigma_m", o.point_sigma_m, prefix);

@@ -26,8 +26,9 @@ struct LidarOptions {
   double voxel_m = 0.4;             // the frame map's voxel
   double plane_voxel_m = 1.0;       // one plane point per voxel of this size
   int plane_neighbours = 8;
+  double plane_search_m = 4.0;      // how far a plane fit's neighbours are searched
   double plane_max_distance_m = 0.05;  // largest point-to-fitted-plane distance of a plane fit
-  int max_points_per_pair = 150;    // N of issue 11
+  int max_points_per_pair = 50;     // N of issue 11
   double point_sigma_m = 0.05;      // σ of a point-to-plane distance
   int pairs_back = 2;               // j ∈ {i−1, …, i−pairs_back} of the LiDAR keyframes
   double degenerate_min_eigenvalue = 50.0;  // see lidarParameters()

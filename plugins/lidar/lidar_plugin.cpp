@@ -225,7 +225,7 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
   PlanePointOptions plane;
   plane.neighbours = options_.plane_neighbours;
   plane.min_neighbours = std::max(3, options_.plane_neighbours * 2 / 3);
-  plane.max_neighbour_distance_m = std::max(1.0, 3.0 * options_.voxel_m);
+  plane.max_neighbour_distance_m = options_.plane_search_m;
   plane.max_sigma_m = options_.plane_max_distance_m * 0.6;
   const PlanePointResult planes = extractPlanePoints(map, plane);
   // At most one plane point per plane voxel: the first (the map is ordered by voxel).
@@ -289,7 +289,7 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
 
   AssociationOptions association;
   association.fit.neighbours = options_.plane_neighbours;
-  association.fit.max_neighbour_distance_m = std::max(1.0, 3.0 * options_.voxel_m);
+  association.fit.max_neighbour_distance_m = options_.plane_search_m;
   association.fit.max_point_distance_m = options_.plane_max_distance_m;
   association.max_pairs = options_.max_points_per_pair;
   association.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
@@ -335,10 +335,10 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
     }
   }
   if (added > 0 && options_.degenerate_min_eigenvalue > 0.0) {
-    const double smallest =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(information,
-                                                                   Eigen::EigenvaluesOnly)
-            .eigenvalues()(0);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(information);
+    const double smallest = es.eigenvalues()(0);
+    debug("keyframe " + std::to_string(frame_i.keyframe) + ": " + std::to_string(added) +
+          " correspondence(s), smallest information eigenvalue " + std::to_string(smallest));
     if (smallest < options_.degenerate_min_eigenvalue) {
       context_.graph->flagDegenerate(name_, frame_i.keyframe, smallest);
     }

@@ -29,3 +29,10 @@ endforeach()
 add_test(NAME conformance.gnss_time_offset
   COMMAND vilog check-plugin $<TARGET_FILE:vilog_plugin_gnss> --fixture ${fixtures}/gnss_time_offset.yaml)
 set_tests_properties(conformance.gnss_time_offset PROPERTIES LABELS "unit;conformance" TIMEOUT 300)
+# The lidar on its fixtures: ~40 s each in a release build (every one of its ~10 000 factors gets
+# the kit's numeric Jacobians), so they run in the default suite but not instrumented (not `unit`).
+foreach(fixture lidar lidar_time_offset)
+  add_test(NAME conformance.${fixture}
+    COMMAND vilog check-plugin $<TARGET_FILE:vilog_plugin_lidar> --fixture ${fixtures}/${fixture}.yaml)
+  set_tests_properties(conformance.${fixture} PROPERTIES LABELS "integration;conformance" TIMEOUT 600)
+endforeach()
