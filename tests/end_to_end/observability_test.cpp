@@ -1,9 +1,12 @@
 // Calibration observability (eq. 18) with the real plugins: urban IG with the GNSS lever arm
-// estimated. The vehicle drives on the ground: its rotations are about the vertical, so the lever
-// arm's z is barely observable (it trades against the height of every pose) and is held in most
-// windows; x and y are observed while the vehicle turns, and released then. (The issue asks for
-// z held in every window: today some windows read z as observed — see the issue note; this test
-// checks the outputs and the release in turns, and counts the z releases without bounding them.)
+// estimated from the suite's guess (2 cm off on every axis). The vehicle drives on the ground:
+// its rotations are about the vertical, so the lever arm's z trades against the height of every
+// pose and is held in every window; x and y trade against a shift of every position while the
+// vehicle drives straight, and are observed only across a turn. A window's own measurements
+// observe them weakly even then (scaled eigenvalues of ~0.02-0.3 where the whole turn is in
+// the window, ~1e-4 on straights: the figures are in docs/benchmarks.md), so the release is
+// checked with `hold_below: 0.01`; and with the default `hold_below` estimating the lever arm
+// does not make the IG figures worse than holding the same guess.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "run_util.h"
 
@@ -20,52 +25,128 @@ namespace {
 namespace fs = std::filesystem;
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
-TEST(CalibrationObservabilityRun, UrbanLeverArmIsReleasedInTurnsAndHeldOnStraights) {
+const std::string kGuess = " --set sensors.gnss0.lever_arm=[0.02,-0.05,-0.345]";
+
+std::string urbanIg(const std::string& sets, const fs::path& out) {
+  return "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
+         " --set source.duration_s=300" + sets + " --out " + out.string();
+}
+
+// The yaw (rad, unwrapped) of each pose of a TUM trajectory: the body's forward axis in the world.
+std::vector<double> unwrappedYaw(const std::vector<TumPose>& poses) {
+  std::vector<double> yaw;
+  for (const TumPose& p : poses) {
+    const Eigen::Quaterniond q(p.values[6], p.values[3], p.values[4], p.values[5]);
+    const Eigen::Vector3d forward = q.normalized() * Eigen::Vector3d::UnitX();
+    double a = std::atan2(forward.y(), forward.x());
+    if (!yaw.empty()) a = yaw.back() + std::remainder(a - yaw.back(), 2 * M_PI);
+    yaw.push_back(a);
+  }
+  return yaw;
+}
+
+TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability";
   fs::remove_all(root);
-  const std::string config = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml";
   std::string log;
-  ASSERT_EQ(runVilog("run " + config +
-                         " --set source.duration_s=300 --set sensors.gnss0.estimate_lever_arm=true"
-                         " --out " + (root / "run").string(),
+  ASSERT_EQ(runVilog(urbanIg(kGuess + " --set sensors.gnss0.estimate_lever_arm=true"
+                                      " --set estimator.calibration.hold_below=0.01",
+                             root / "run"),
                      &log),
             0)
       << log;
+  // The yaw swept over each window's span, from the estimated trajectory (one pose a keyframe).
+  const std::vector<TumPose> poses = readTum(root / "run" / "trajectory.tum");
+  const std::vector<double> yaw = unwrappedYaw(poses);
+  auto yawSweptDeg = [&](std::int64_t from_ns, std::int64_t to_ns) {
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (poses[i].stamp_ns < from_ns || poses[i].stamp_ns > to_ns) continue;
+      lo = std::min(lo, yaw[i]);
+      hi = std::max(hi, yaw[i]);
+    }
+    return hi >= lo ? (hi - lo) * 180.0 / M_PI : 0.0;
+  };
+
   const std::vector<std::string> lines = readLines(root / "run" / "calibration.csv");
   ASSERT_GT(lines.size(), 200u);
   const std::vector<std::string> header = splitCsv(lines[0]);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* key : {"gnss0.calib_rank", "gnss0.calib_held[0]", "gnss0.calib_directions[8]"}) {
+  for (const char* key : {"newest_stamp", "gnss0.calib_rank", "gnss0.calib_held[0]",
+                          "gnss0.calib_directions[8]"}) {
     ASSERT_TRUE(col.count(key)) << key << " missing from calibration.csv";
   }
-  int windows = 0;
-  int released = 0;
-  int z_released = 0;
+  int windows = 0, z_released = 0;
+  int turn_windows = 0, turn_released = 0;
+  int straight_windows = 0, straight_released = 0;
   for (std::size_t r = 1; r < lines.size(); ++r) {
     const std::vector<std::string> row = splitCsv(lines[r]);
     if (row.at(col["gnss0.calib_rank"]).empty()) continue;
     ++windows;
     const int rank = std::stoi(row.at(col["gnss0.calib_rank"]));
-    // The z axis lies in the span of the held directions: its projection on the free ones is 0.
+    // The free (released) directions' parts along z and in the horizontal plane.
     double z_free = 0.0;
+    double xy_free = 0.0;
     for (int i = 0; i < 3; ++i) {
       if (row.at(col["gnss0.calib_held[" + std::to_string(i) + "]"]) == "1") continue;
-      const double dz = std::stod(row.at(col["gnss0.calib_directions[" + std::to_string(3 * i + 2) + "]"]));
-      z_free += dz * dz;
+      auto d = [&](int k) {
+        return std::stod(row.at(col["gnss0.calib_directions[" + std::to_string(3 * i + k) + "]"]));
+      };
+      z_free += d(2) * d(2);
+      xy_free += d(0) * d(0) + d(1) * d(1);
     }
     if (std::sqrt(z_free) >= 0.1) ++z_released;
-    EXPECT_GE(rank, 0) << "window " << row[0];
-    EXPECT_LE(rank, 3) << "window " << row[0];
-    if (rank > 0) ++released;
+    // Λ_θ is computed before the solve, with the new keyframe in and the oldest not yet
+    // marginalised: 21 keyframes a second apart, the 20 s before the newest one.
+    const std::int64_t newest = secondsTextToNs(row.at(col["newest_stamp"]));
+    const double swept = yawSweptDeg(newest - 20'000'000'000, newest);
+    if (swept > 60.0) {  // a turn (the urban turns are 90 deg over ~10 s) is in the window
+      ++turn_windows;
+      if (rank == 2 && xy_free > 1.9) ++turn_released;
+    } else if (swept < 3.0) {  // straight driving (or standing)
+      ++straight_windows;
+      if (rank > 0) ++straight_released;
+    }
   }
   EXPECT_GT(windows, 200);
-  // Turns release x and y in some windows, straights hold them in others.
-  EXPECT_GT(released, 10);
-  EXPECT_LT(released, windows);
-  EXPECT_LT(z_released, released);
-  std::cout << "[ observab ] " << windows << " windows: x/y released in " << released
-            << ", z released in " << z_released << "\n";
+  EXPECT_EQ(z_released, 0) << "the lever arm's z must be held in every window";
+  // 300 s hold two turns: ~20 windows with most of one in them.
+  ASSERT_GT(turn_windows, 15);
+  EXPECT_GE(turn_released, 0.9 * turn_windows) << turn_released << " of " << turn_windows;
+  ASSERT_GT(straight_windows, 150);
+  EXPECT_EQ(straight_released, 0) << "of " << straight_windows << " straight windows";
+  std::cout << "[ observab ] " << windows << " windows: x and y released in " << turn_released
+            << " of " << turn_windows << " turn windows, something released in "
+            << straight_released << " of " << straight_windows << " straight ones, z in "
+            << z_released << "\n";
+}
+
+// Estimating the lever arm with the default hold does not make the figures worse than holding
+// the same guess (a window never observes it enough: it stays at the guess). Before the
+// square-root elimination the kernel released it on straight roads, where noise and
+// linearisation moved it away from the truth: urban IG 1200 s ATE 0.063 m against 0.040 m held.
+TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
+  const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_figures";
+  fs::remove_all(root);
+  std::string log;
+  ASSERT_EQ(runVilog(urbanIg(kGuess + " --set sensors.gnss0.estimate_lever_arm=true", root / "estimated"), &log), 0)
+      << log;
+  ASSERT_EQ(runVilog(urbanIg(kGuess, root / "held"), &log), 0) << log;
+  const YAML::Node estimated = YAML::LoadFile((root / "estimated" / "summary.json").string());
+  const YAML::Node held = YAML::LoadFile((root / "held" / "summary.json").string());
+  const double ate_estimated = estimated["ate_m"].as<double>();
+  const double ate_held = held["ate_m"].as<double>();
+  const double are_estimated = estimated["are_deg"].as<double>();
+  const double are_held = held["are_deg"].as<double>();
+  EXPECT_LE(ate_estimated, 1.02 * ate_held);
+  EXPECT_LE(are_estimated, 1.02 * are_held);
+  // Its z never moves (held in every window), the rest may only where a window observed it.
+  const YAML::Node lever = estimated["calibration"]["gnss0.lever_arm"];
+  ASSERT_TRUE(lever.IsSequence());
+  EXPECT_NEAR(lever[2].as<double>(), -0.345, 1e-9);
+  std::cout << "[ observab ] ATE " << ate_estimated << " m estimated, " << ate_held
+            << " m held; ARE " << are_estimated << " / " << are_held << " deg\n";
 }
 
 }  // namespace

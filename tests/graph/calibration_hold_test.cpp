@@ -198,6 +198,126 @@ TEST(CalibrationHold, TheGaugeDropsOutLikeHoldingTheOldestPose) {
   EXPECT_EQ(a[0].result.rank, 3);
 }
 
+// An IMU-stiff chain: the relative motion between consecutive keyframes known to σ (metres, and
+// the same for the quaternion's coefficients), in the world frame. Linear in the ambient
+// parameters, with exact Jacobians: e = ((p_b − p_a − d), (q_b − Q(q_ab) q_a)) / σ, Q(q_ab) the
+// left-multiplication matrix of q_ab.
+class StiffChainFactor final : public Factor {
+ public:
+  StiffChainFactor(KeyframeId k, std::string a, std::string b, const Pose& A, const Pose& B, double sigma)
+      : Factor('I', k, 7, {std::move(a), std::move(b)}), d_(B.p - A.p), sigma_(sigma) {
+    const Quat q_ab = B.q * A.q.conjugate();
+    const double w = q_ab.w(), x = q_ab.x(), y = q_ab.y(), z = q_ab.z();
+    // On [x y z w] coefficients: (q_ab ⊗ q).coeffs() = L · q.coeffs().
+    L_ << w, -z, y, x,  //
+        z, w, -x, y,    //
+        -y, x, w, z,    //
+        -x, -y, -z, w;
+  }
+  bool evaluate(const double* const* p, double* r, double** J) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 7, 1>> a(p[0]), b(p[1]);
+    Eigen::Map<Eigen::Matrix<double, 7, 1>> e(r);
+    e.head<3>() = (b.head<3>() - a.head<3>() - d_) / sigma_;
+    e.tail<4>() = (b.tail<4>() - L_ * a.tail<4>()) / sigma_;
+    if (J == nullptr) return true;
+    for (int i = 0; i < 2; ++i) {
+      if (J[i] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, 7, 7, Eigen::RowMajor>> Ji(J[i]);
+      Ji.setZero();
+      const double sign = i == 0 ? -1.0 : 1.0;
+      Ji.topLeftCorner<3, 3>() = sign * Eigen::Matrix3d::Identity() / sigma_;
+      Ji.bottomRightCorner<4, 4>() =
+          i == 0 ? Eigen::Matrix4d(-L_ / sigma_) : Eigen::Matrix4d(Eigen::Matrix4d::Identity() / sigma_);
+    }
+    return true;
+  }
+
+ private:
+  Vec3 d_;
+  Eigen::Matrix4d L_;
+  double sigma_;
+};
+
+// The attitude against its value, e = (q − q0) / σ on the quaternion's coefficients (what
+// gravity and the GNSS heading tell an IMU-GNSS window): without it the chain's common rotation
+// of every attitude in the body frame would trade against the lever arm.
+class AttitudeFactor final : public Factor {
+ public:
+  AttitudeFactor(KeyframeId k, std::string pose, const Quat& q0, double sigma)
+      : Factor('I', k, 4, {std::move(pose)}), q0_(q0.coeffs()), sigma_(sigma) {}
+  bool evaluate(const double* const* p, double* r, double** J) const override {
+    Eigen::Map<Eigen::Vector4d> e(r);
+    e = (Eigen::Map<const Eigen::Vector4d>(p[0] + 3) - q0_) / sigma_;
+    if (J != nullptr && J[0] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 4, 7, Eigen::RowMajor>> J0(J[0]);
+      J0.setZero();
+      J0.rightCols<4>() = Eigen::Matrix4d::Identity() / sigma_;
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector4d q0_;
+  double sigma_;
+};
+
+// A window as the urban IG one is, in miniature: GNSS-like fixes (σ 5 cm) pin the absolute
+// position only weakly beside an IMU-stiff relative chain (σ 1e-7), so the navigation states'
+// weakest directions have ~1e-12 of the largest information in H — not a gauge: the fixes
+// observe them. Driving straight, the lever arm trades exactly against a shift of every
+// position: no direction of it is observable. A 90° turn in the middle makes x and y observable,
+// z not. (The elimination in H through a pivoted LDLᵀ took the weak directions for a gauge and
+// read the straight window's lever arm as observed: scaled eigenvalues of 80 on every axis, the
+// fixes' whole information.)
+TEST(CalibrationHold, AWeaklyPinnedPositionIsNotAGauge) {
+  for (const bool turn : {false, true}) {
+    StateRegistryImpl states;
+    std::vector<std::string> names;
+    std::vector<Pose> poses;
+    std::vector<std::shared_ptr<Factor>> factors;
+    const int n = 20;
+    for (int k = 0; k < n; ++k) {
+      const double yaw = turn ? 0.5 * M_PI / (1.0 + std::exp(-(k - 9.5) * 1.5)) : 0.3;
+      Vec3 p(100.0 + 1.3 * k, -40.0 + 0.2 * k, 5.0);
+      poses.emplace_back(p, Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())));
+      double x[7];
+      poses.back().toArray(x);
+      names.push_back(state_names::navPose(k));
+      states.create(names.back(), ManifoldKind::kPose, 0, x, "kernel", k);
+    }
+    states.create(kLever, ManifoldKind::kEuclidean, 3, kLeverTrue.data(), "gnss0");
+    for (int k = 0; k < n; ++k) {
+      factors.push_back(std::make_shared<AntennaFactor>(k, names[k], poses[k].p + poses[k].q * kLeverTrue, 0.05));
+      factors.push_back(std::make_shared<AttitudeFactor>(k, names[k], poses[k].q, 1e-3));
+      if (k > 0) {
+        factors.push_back(std::make_shared<StiffChainFactor>(k, names[k - 1], names[k], poses[k - 1], poses[k], 1e-7));
+      }
+    }
+    const LeverPrior prior(kLeverTrue, 0.1);
+    ObservabilityProblem problem;
+    for (const auto& f : factors) problem.measurement_factors.push_back(f.get());
+    problem.prior_factors.push_back(&prior);
+    problem.calibration["gnss0"] = {kLever};
+    problem.variables = names;
+    problem.hold_below = 0.01;
+    const auto result = computeCalibrationObservability(problem, states);
+    ASSERT_EQ(result.size(), 1u);
+    const CalibrationObservability& r = result[0].result;
+    if (!turn) {
+      // Exactly 0 but for rounding: nothing observed, everything held.
+      for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(r.eigenvalues[i]), 1e-6) << "straight, eigenvalue " << i;
+      EXPECT_EQ(r.rank, 0);
+      continue;
+    }
+    // The turn: the fixes before and after it see the lever arm in two headings. About the
+    // vertical only: z stays unobservable.
+    EXPECT_EQ(r.rank, 2);
+    EXPECT_LT(std::abs(r.eigenvalues[0]), 1e-6);
+    EXPECT_GT(std::abs(direction(r, 0).dot(Vec3::UnitZ())), 0.999);
+    EXPECT_GT(r.eigenvalues[1], 0.05);
+  }
+}
+
 // Through the graph manager: the held direction is not updated by the solve, the others are.
 TEST(CalibrationHold, TheSolveMovesOnlyTheFreeDirections) {
   GraphOptions options;

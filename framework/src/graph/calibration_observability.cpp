@@ -64,7 +64,11 @@ Eigen::MatrixXd schurKeepLast(const Eigen::MatrixXd& H, int keep) {
   return H.bottomRightCorner(keep, keep) - H.bottomLeftCorner(keep, e) * X;
 }
 
-constexpr double kPivotRelative = 1e-10;
+// A block's column of the unit-column J_η whose remaining norm falls below this is null (a
+// gauge). Urban IG's weakest observed navigation directions keep ~3e-8 and give the same Λ_θ
+// with any threshold from 1e-10 to 1e-7; numerically differentiated factors blur an exact gauge
+// (the synthetic gauge test, tests/graph/calibration_hold_test.cpp, reads it as observed at 1e-10).
+constexpr double kRankRelative = 1e-8;
 
 }  // namespace
 
@@ -147,23 +151,106 @@ std::vector<SensorObservability> computeCalibrationObservability(
     }
     return true;
   };
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
-  auto accumulate = [&](const std::vector<Jacobian>& jacobians) {
-    for (const Jacobian& a : jacobians) {
-      if (a.block->offset < 0) continue;
-      for (const Jacobian& b : jacobians) {
-        if (b.block->offset < 0) continue;
-        H.block(a.block->offset, b.block->offset, a.block->tangent, b.block->tangent).noalias() +=
-            a.J.transpose() * b.J;
+  // The window's whitened Jacobian in square-root form, in blocks of rows: each over the
+  // non-feature variables η it touches and over Θ (the calibration). Features are projected out
+  // of the rows of their own factors first (the rows times the orthogonal complement of the
+  // feature columns: a null-space projection, exact for any rank of those columns).
+  // A block of rows: over some η blocks (indices into `order`, ascending) and over Θ.
+  struct RowBlock {
+    std::vector<int> blocks;
+    Eigen::MatrixXd J;  // rows × (the blocks' tangent sizes, side by side)
+    Eigen::MatrixXd T;  // rows × theta_dim
+  };
+  std::map<int, int> block_at;  // offset in H -> index in `order`
+  std::vector<int> tangent_of(eta_blocks);
+  for (std::size_t i = 0; i < eta_blocks; ++i) {
+    block_at[offset_of[order[i]]] = static_cast<int>(i);
+    tangent_of[i] = registry.info(order[i])->tangent_size;
+  }
+  std::vector<RowBlock> row_blocks;
+  auto appendRows = [&](const Eigen::MatrixXd& J, const std::vector<const BlockData*>& blocks,
+                        const std::vector<int>& columns) {
+    RowBlock rb;
+    std::vector<std::pair<int, std::size_t>> eta;  // (index in order, k)
+    rb.T = Eigen::MatrixXd::Zero(J.rows(), theta_dim);
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      const BlockData& blk = *blocks[k];
+      if (blk.offset >= eta_dim) {
+        rb.T.middleCols(blk.offset - eta_dim, blk.tangent) += J.middleCols(columns[k], blk.tangent);
+      } else {
+        eta.emplace_back(block_at.at(blk.offset), k);
       }
     }
+    std::sort(eta.begin(), eta.end());
+    int n = 0;
+    for (const auto& e : eta) n += tangent_of[e.first];
+    rb.J = Eigen::MatrixXd::Zero(J.rows(), n);
+    int at = 0;
+    for (const auto& [index, k] : eta) {
+      if (!rb.blocks.empty() && rb.blocks.back() == index) {  // a block twice in one factor
+        rb.J.middleCols(at - tangent_of[index], tangent_of[index]) +=
+            J.middleCols(columns[k], tangent_of[index]);
+        continue;
+      }
+      rb.blocks.push_back(index);
+      rb.J.middleCols(at, tangent_of[index]) = J.middleCols(columns[k], tangent_of[index]);
+      at += tangent_of[index];
+    }
+    rb.J.conservativeResize(Eigen::NoChange, at);
+    row_blocks.push_back(std::move(rb));
+  };
+  // A factor's (or a stack of factors') Jacobian over the blocks of H, columns side by side.
+  auto stack = [&](const std::vector<const Factor*>& factors, std::vector<const BlockData*>& feats,
+                   std::vector<const BlockData*>& blocks, Eigen::MatrixXd& J_feat,
+                   Eigen::MatrixXd& J_rest) {
+    std::vector<std::pair<int, std::vector<Jacobian>>> all;  // a factor's rows, its Jacobians
+    int rows = 0;
+    for (const Factor* f : factors) {
+      std::vector<Jacobian> j;
+      if (!jacobiansOf(*f, j)) continue;
+      rows += f->residualDim();
+      for (const Jacobian& a : j) {
+        std::vector<const BlockData*>& list = a.block->feature >= 0 ? feats : blocks;
+        if (std::find(list.begin(), list.end(), a.block) == list.end()) list.push_back(a.block);
+      }
+      all.emplace_back(f->residualDim(), std::move(j));
+    }
+    auto columnsOf = [](const std::vector<const BlockData*>& list, std::map<const BlockData*, int>& at) {
+      int n = 0;
+      for (const BlockData* b : list) {
+        at[b] = n;
+        n += b->tangent;
+      }
+      return n;
+    };
+    std::map<const BlockData*, int> at;
+    const int nf = columnsOf(feats, at);
+    std::map<const BlockData*, int> at_rest;
+    const int nr = columnsOf(blocks, at_rest);
+    J_feat = Eigen::MatrixXd::Zero(rows, nf);
+    J_rest = Eigen::MatrixXd::Zero(rows, nr);
+    int row = 0;
+    for (const auto& [m, j] : all) {
+      for (const Jacobian& a : j) {
+        if (a.block->feature >= 0) {
+          J_feat.block(row, at[a.block], m, a.block->tangent) = a.J;
+        } else {
+          J_rest.block(row, at_rest[a.block], m, a.block->tangent) = a.J;
+        }
+      }
+      row += m;
+    }
+  };
+  auto columnsOfBlocks = [](const std::vector<const BlockData*>& blocks) {
+    std::vector<int> columns;
+    int n = 0;
+    for (const BlockData* b : blocks) {
+      columns.push_back(n);
+      n += b->tangent;
+    }
+    return columns;
   };
 
-  // Factors without a feature go straight into H. A factor on one 1-D feature (an inverse
-  // depth) is the common case: its feature's information h_ff and coupling h are gathered and
-  // the feature eliminated by a rank-one update, H −= h hᵀ / h_ff, over the blocks it touches.
-  // Features coupled with each other, or of more dimensions, are grouped and eliminated through
-  // their own small system.
   std::vector<int> parent(features.size());
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<std::vector<const Factor*>> by_feature(features.size());
@@ -181,88 +268,147 @@ std::vector<SensorObservability> computeCalibrationObservability(
     }
     if (first >= 0) {
       by_feature[first].push_back(f);
-    } else if (jacobiansOf(*f, jacobians)) {
-      accumulate(jacobians);
-    }
-  }
-  std::map<int, std::vector<const Factor*>> groups;  // coupled or multi-dimensional features
-  std::vector<std::pair<const BlockData*, Eigen::RowVectorXd>> coupling;
-  std::vector<int> members(features.size(), 0);  // per root: its features with factors
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    if (!by_feature[i].empty()) ++members[findRoot(parent, static_cast<int>(i))];
-  }
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    if (by_feature[i].empty()) continue;
-    const int root = findRoot(parent, static_cast<int>(i));
-    const bool alone = data[features[i]].tangent == 1 && members[root] == 1;
-    if (!alone) {
-      auto& group = groups[root];
-      group.insert(group.end(), by_feature[i].begin(), by_feature[i].end());
       continue;
     }
-    double h_ff = 0.0;
-    coupling.clear();
-    for (const Factor* f : by_feature[i]) {
-      if (!jacobiansOf(*f, jacobians)) continue;
-      accumulate(jacobians);
-      const Jacobian* jf = nullptr;
-      for (const Jacobian& j : jacobians) {
-        if (j.block->feature == static_cast<int>(i)) jf = &j;
-      }
-      if (jf == nullptr) continue;
-      h_ff += jf->J.squaredNorm();
-      for (const Jacobian& j : jacobians) {
-        if (j.block->offset < 0) continue;
-        Eigen::RowVectorXd h = jf->J.transpose() * j.J;
-        auto at = std::find_if(coupling.begin(), coupling.end(),
-                               [&](const auto& c) { return c.first == j.block; });
-        if (at == coupling.end()) {
-          coupling.emplace_back(j.block, std::move(h));
-        } else {
-          at->second += h;
-        }
-      }
+    if (!jacobiansOf(*f, jacobians)) continue;
+    std::vector<const BlockData*> blocks;
+    for (const Jacobian& a : jacobians) {
+      if (a.block->offset >= 0) blocks.push_back(a.block);
     }
-    if (!(h_ff > 0.0)) continue;  // unobserved: no information to eliminate
-    for (const auto& [a, ha] : coupling) {
-      for (const auto& [b, hb] : coupling) {
-        H.block(a->offset, b->offset, a->tangent, b->tangent).noalias() -=
-            ha.transpose() * hb / h_ff;
-      }
+    if (blocks.empty()) continue;
+    const std::vector<int> columns = columnsOfBlocks(blocks);
+    Eigen::MatrixXd J(f->residualDim(), columns.back() + blocks.back()->tangent);
+    std::size_t k = 0;
+    for (const Jacobian& a : jacobians) {
+      if (a.block->offset < 0) continue;
+      J.middleCols(columns[k], a.block->tangent) = a.J;
+      ++k;
     }
+    appendRows(J, blocks, columns);
+  }
+  std::map<int, std::vector<const Factor*>> groups;  // a feature group: its factors
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (by_feature[i].empty()) continue;
+    std::vector<const Factor*>& group = groups[findRoot(parent, static_cast<int>(i))];
+    group.insert(group.end(), by_feature[i].begin(), by_feature[i].end());
   }
   for (const auto& [root, factors] : groups) {
-    std::vector<std::string> local;  // the group's features first, then the blocks of H
-    std::vector<std::string> connected;
-    for (const Factor* f : factors) {
-      for (const std::string& b : f->blocks()) {
-        const bool feature = feature_index.count(b) != 0;
-        std::vector<std::string>& list = feature ? local : connected;
-        if (!feature && !offset_of.count(b)) continue;  // held fixed
-        if (std::find(list.begin(), list.end(), b) == list.end()) list.push_back(b);
-      }
+    std::vector<const BlockData*> feats;
+    std::vector<const BlockData*> blocks;
+    Eigen::MatrixXd J_feat;
+    Eigen::MatrixXd J_rest;
+    stack(factors, feats, blocks, J_feat, J_rest);
+    if (blocks.empty() || J_rest.rows() == 0) continue;
+    Eigen::MatrixXd projected;
+    if (J_feat.cols() == 1) {  // one inverse depth: J − j (jᵀ J) / jᵀ j
+      const double jj = J_feat.col(0).squaredNorm();
+      projected = jj > 0.0 ? Eigen::MatrixXd(J_rest - J_feat * (J_feat.transpose() * J_rest) / jj)
+                           : J_rest;
+    } else {
+      const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J_feat);
+      const Eigen::Index rank = qr.rank();
+      const Eigen::MatrixXd QtJ = qr.householderQ().transpose() * J_rest;
+      projected = QtJ.bottomRows(QtJ.rows() - rank);
     }
-    int feature_dim = 0;
-    for (const std::string& b : local) feature_dim += registry.info(b)->tangent_size;
-    local.insert(local.end(), connected.begin(), connected.end());
-    LinearSystem group;
-    linearize(factors, registry, local, group);
-    const Eigen::MatrixXd reduced = schurKeepLast(group.H, group.dim() - feature_dim);
-    int at = 0;
-    for (const std::string& a : connected) {
-      const int sa = registry.info(a)->tangent_size;
-      int bt = 0;
-      for (const std::string& b : connected) {
-        const int sb = registry.info(b)->tangent_size;
-        H.block(offset_of[a], offset_of[b], sa, sb) += reduced.block(at, bt, sa, sb);
-        bt += sb;
-      }
-      at += sa;
-    }
+    appendRows(projected, blocks, columnsOfBlocks(blocks));
   }
 
-  // Λ_Θ: η eliminated through a generalised inverse.
-  const Eigen::MatrixXd lambda_all = schurKeepLast(0.5 * (H + H.transpose()), theta_dim);
+  // Λ_Θ = J_Θᵀ (I − P_η) J_Θ, P_η the projection on the range of J_η, by eliminating the η
+  // blocks one at a time in square-root form: the rows touching block i (its factors' and those
+  // carried from earlier eliminations) go through a column-pivoted Householder QR of block i's
+  // columns; the rows below its rank, free of block i, are carried to their next block (or, with
+  // no η block left, are rows of Λ_Θ's square root). Columns of J_η are scaled to unit norm
+  // first (the range is unchanged), so that the rank test is relative to each column's own
+  // information. In square-root form the weakest observed directions of the navigation states
+  // (a GNSS-pinned position beside the IMU's information: ~1e-15 of it in H) keep ~1e-8 of the
+  // singular values, far above the rounding of an exact gauge; an elimination in H (a pivoted
+  // LDLᵀ) confused the two and read a lever arm on a straight road as observed (urban IG: scaled
+  // eigenvalues up to 75 where this gives ~1e-4).
+  Eigen::VectorXd column_norm = Eigen::VectorXd::Zero(eta_dim);
+  std::vector<int> first_column(eta_blocks, 0);
+  for (std::size_t i = 1; i < eta_blocks; ++i) first_column[i] = first_column[i - 1] + tangent_of[i - 1];
+  for (const RowBlock& rb : row_blocks) {
+    int at = 0;
+    for (int index : rb.blocks) {
+      column_norm.segment(first_column[index], tangent_of[index]) +=
+          rb.J.middleCols(at, tangent_of[index]).colwise().squaredNorm().transpose();
+      at += tangent_of[index];
+    }
+  }
+  for (Eigen::Index c = 0; c < column_norm.size(); ++c) {
+    column_norm[c] = column_norm[c] > 0.0 ? 1.0 / std::sqrt(column_norm[c]) : 1.0;
+  }
+  std::vector<std::vector<RowBlock>> bucket(eta_blocks);
+  Eigen::MatrixXd lambda_all = Eigen::MatrixXd::Zero(theta_dim, theta_dim);
+  for (RowBlock& rb : row_blocks) {
+    int at = 0;
+    for (int index : rb.blocks) {
+      rb.J.middleCols(at, tangent_of[index]) *=
+          column_norm.segment(first_column[index], tangent_of[index]).asDiagonal();
+      at += tangent_of[index];
+    }
+    if (rb.blocks.empty()) {
+      lambda_all.noalias() += rb.T.transpose() * rb.T;
+    } else {
+      const int first = rb.blocks.front();
+      bucket[static_cast<std::size_t>(first)].push_back(std::move(rb));
+    }
+  }
+  row_blocks.clear();
+  for (std::size_t i = 0; i < eta_blocks; ++i) {
+    std::vector<RowBlock>& here = bucket[i];
+    if (here.empty()) continue;
+    std::vector<int> blocks;  // the union, ascending (block i first)
+    int rows = 0;
+    for (const RowBlock& rb : here) {
+      blocks.insert(blocks.end(), rb.blocks.begin(), rb.blocks.end());
+      rows += static_cast<int>(rb.J.rows());
+    }
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    std::map<int, int> column;
+    int cols = 0;
+    for (int index : blocks) {
+      column[index] = cols;
+      cols += tangent_of[index];
+    }
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows, cols + theta_dim);
+    int row = 0;
+    for (const RowBlock& rb : here) {
+      int at = 0;
+      for (int index : rb.blocks) {
+        M.block(row, column[index], rb.J.rows(), tangent_of[index]) = rb.J.middleCols(at, tangent_of[index]);
+        at += tangent_of[index];
+      }
+      M.block(row, cols, rb.T.rows(), theta_dim) = rb.T;
+      row += static_cast<int>(rb.J.rows());
+    }
+    here.clear();
+    const int nb = tangent_of[i];
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M.leftCols(nb));
+    int rank = 0;
+    const Eigen::Index diag = std::min<Eigen::Index>(rows, nb);
+    for (Eigen::Index k = 0; k < diag; ++k) {
+      if (std::abs(qr.matrixQR()(k, k)) > kRankRelative) ++rank;
+    }
+    Eigen::MatrixXd rest = M.rightCols(cols - nb + theta_dim);
+    rest.applyOnTheLeft(qr.householderQ().transpose());
+    Eigen::MatrixXd carried = rest.bottomRows(rows - rank);
+    if (carried.rows() > carried.cols()) {  // keep the Gram matrix, drop the extra rows
+      const Eigen::HouseholderQR<Eigen::MatrixXd> compress(carried);
+      carried = compress.matrixQR().topRows(carried.cols()).triangularView<Eigen::Upper>();
+    }
+    if (carried.rows() == 0) continue;
+    RowBlock next;
+    next.blocks.assign(blocks.begin() + 1, blocks.end());
+    next.J = carried.leftCols(cols - nb);
+    next.T = carried.rightCols(theta_dim);
+    if (next.blocks.empty()) {
+      lambda_all.noalias() += next.T.transpose() * next.T;
+    } else {
+      bucket[static_cast<std::size_t>(next.blocks.front())].push_back(std::move(next));
+    }
+  }
 
   // The scale: the calibration priors' information diagonal.
   LinearSystem priors;

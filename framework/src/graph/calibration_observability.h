@@ -33,12 +33,15 @@ struct ObservabilityProblem {
 };
 
 /// Calibration observability (eq. 18), per sensor: Λ_θ of its calibration blocks with every other
-/// variable eliminated — features first, sparsely (each feature, or group of features coupled by
-/// a factor, is eliminated from its own small system into the blocks its factors touch), then the
-/// navigation states and the other sensors' calibration through a generalised inverse (pivoted
-/// LDLᵀ with pivots below 1e-10 of the largest taken as zero): the gauge of the navigation states
-/// (position and yaw in VI/LI, whatever no measurement fixes) drops out, Λ_θ being the same as
-/// with any gauge fixing (e.g. the oldest pose held). Then scaled by σ₀ and eigen-decomposed.
+/// variable eliminated, in square-root form: the window's whitened Jacobian row by row, features
+/// projected out of their own factors' rows (each feature, or group of features coupled by a
+/// factor, through the orthogonal complement of its columns), then the navigation states block
+/// by block through column-pivoted Householder QR, a block's columns of rank below 1e-8 of their
+/// (unit) norm taken as null: the gauge of the navigation states (position and yaw in VI/LI,
+/// whatever no measurement fixes) drops out, Λ_θ being the same as with any gauge fixing (e.g.
+/// the oldest pose held), while a direction only a weak factor observes (a GNSS-pinned position
+/// beside the IMU: ~1e-15 of the largest information in H, ~3e-8 in the square root) is kept.
+/// Then the other sensors' calibration eliminated, scaled by σ₀ and eigen-decomposed.
 struct SensorObservability {
   CalibrationObservability result;  // what the SDK shows (GraphAccess::calibrationObservability)
   Eigen::VectorXd sigma;            // σ₀ per stacked tangent coordinate
