@@ -9,12 +9,13 @@ include: urban.yaml
 # better (urban 1200 s: 3554 windows -> 1199, ATE 0.037 -> 0.029 m,
 # ARE 0.20 -> 0.16 deg, 2.2x less wall time; seeds 2 and 3: ATE 0.073/0.082 -> 0.033/0.035 m).
 estimator: { keyframe: { max_interval_s: 1.0, min_translation_m: 100.0, min_rotation_deg: 90.0 } }
-# The lever arm is told true and held here: with the suite's guess (2 cm off on every axis,
-# estimate_lever_arm: true) urban 1200 s seeds 1-3 gave ATE 0.063/0.053/0.050 m (against
-# 0.029/0.033/0.035 m), the estimate moved away from the truth (seed 1: [-0.022, -0.120, -0.336]
-# from [0.02, -0.05, -0.345]; truth [0, -0.07, -0.365]) and the backend took 15-25x longer
-# (median 31-47 ms a window; realtime 20-30x). Held at the 2 cm guess: ATE 0.040 m (2026-12-17,
-# start heading 0).
+# The lever arm is told true and held here. With the suite's guess (2 cm off on every axis) and
+# estimate_lever_arm: true the kernel holds it in every window (a window's own fixes observe x
+# and y only across a turn, scaled eigenvalues 0.02-0.27 < hold_below 1; z never), so it stays
+# at the guess: urban 1200 s ATE 0.040 m as when held at the guess, against 0.029 m with the
+# truth. Released in the turns (hold_below: 0.01) it lands 2-5 cm from the truth, as 8 turns
+# and 5 cm fixes allow (the estimator's own sigma after 1200 s: 2 cm), and ATE is 0.05-0.06 m.
+# Measurements and commands: docs/benchmarks.md, "Calibration guesses" (2026-12-17).
 sensors:
   cam0: null
   lidar0: null
