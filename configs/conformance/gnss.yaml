@@ -16,8 +16,8 @@ source:
   noise: false                 # no noise, bias or outlier: the truth is a consistent point
   origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }
   truth:
-    gnss0: { lever_arm: [0.0, -0.07, -0.365], dt_s: 0.0 }
-  gnss: { rate_hz: 1.0, phase_s: 0.37 }
+    gnss0: { rate_hz: 1.0, lever_arm: [0.0, -0.07, -0.365], dt_s: 0.0 }
+  gnss: { phase_s: 0.37 }
 estimator: { window: 10 }      # keyframes leave the window: marginalisation is exercised
 policy: { plugin: keep_all }
 sensors:
