@@ -123,9 +123,11 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly)
 }
 
 // Estimating the lever arm with the default hold does not make the figures worse than holding
-// the same guess (a window never observes it enough: it stays at the guess). Before the
-// square-root elimination the kernel released it on straight roads, where noise and
-// linearisation moved it away from the truth: urban IG 1200 s ATE 0.063 m against 0.040 m held.
+// the same guess: no window observes it as well as its prior does, so it stays at the guess.
+// (Before the square-root elimination the kernel read it as observed on straight roads too and
+// released it; it then went where the two turns' noisy fixes put it, 6 cm from the truth, and
+// ATE doubled. Released in the turns only, it goes there as well: the data does not know it
+// better than the 2 cm guess — docs/benchmarks.md.)
 TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_figures";
   fs::remove_all(root);
