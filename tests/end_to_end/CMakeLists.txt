@@ -37,6 +37,13 @@ add_dependencies(test_topology vilog_plugin_sim vilog_plugin_imu vilog_plugin_gn
 vilog_add_test(test_imu_only SOURCES imu_only_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_chi2)
 
+# The LI topology (LiDAR and IMU) on urban 120 s: drift within issue 11's required 1 % of the
+# distance, the LiDAR active while driving. Not instrumented (not `unit`): too slow under the
+# sanitizers.
+vilog_add_test(test_lidar_only SOURCES lidar_only_test.cpp LABELS end_to_end)
+add_dependencies(test_lidar_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
+                 vilog_plugin_chi2)
+
 # Every usage line the configs show in their comments runs as written (shortened to 20 s).
 add_test(NAME end_to_end.config_usage_lines
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_usage_lines.sh $<TARGET_FILE:vilog>

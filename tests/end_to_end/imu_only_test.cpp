@@ -18,15 +18,6 @@ namespace {
 
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
-Eigen::Isometry3d poseOf(const TumPose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = p.p_w_b;
-  T.linear() = Eigen::Quaterniond(p.values[6], p.values[3], p.values[4], p.values[5])
-                   .normalized()
-                   .toRotationMatrix();
-  return T;
-}
-
 class ImuOnlyStart : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -40,28 +31,10 @@ class ImuOnlyStart : public ::testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
-  // Position error of the keyframe nearest to `t_s` after the data start, the estimate anchored
-  // at the first keyframe's true pose (position and rotation).
+  // The drift at `t_s` after the data start, anchored at the first keyframe's true pose.
   static double driftAt(double t_s) {
-    const std::vector<TumPose> est = readTum(root_ / "run" / "trajectory.tum");
-    const std::vector<TumPose> truth = readTum(root_ / "data" / "groundtruth.tum");
-    if (est.empty() || truth.empty()) return std::nan("");
-    const std::optional<Eigen::Vector3d> p0 = truthAt(truth, est.front().stamp_ns);
-    // The truth's rotation at the first keyframe (a 100 Hz sample: keyframe stamps fall on them).
-    const TumPose* g0 = nullptr;
-    for (const TumPose& g : truth) {
-      if (g.stamp_ns == est.front().stamp_ns) g0 = &g;
-    }
-    if (!p0 || g0 == nullptr) return std::nan("");
-    const Eigen::Isometry3d T_anchor = poseOf(*g0) * poseOf(est.front()).inverse();
-    const std::int64_t t_ns = truth.front().stamp_ns + static_cast<std::int64_t>(t_s * 1e9);
-    const TumPose* nearest = &est.front();
-    for (const TumPose& e : est) {
-      if (std::llabs(e.stamp_ns - t_ns) < std::llabs(nearest->stamp_ns - t_ns)) nearest = &e;
-    }
-    const std::optional<Eigen::Vector3d> p_true = truthAt(truth, nearest->stamp_ns);
-    if (!p_true) return std::nan("");
-    return (T_anchor * nearest->p_w_b - *p_true).norm();
+    return anchoredDriftAt(readTum(root_ / "run" / "trajectory.tum"),
+                           readTum(root_ / "data" / "groundtruth.tum"), t_s);
   }
 
   static fs::path root_;

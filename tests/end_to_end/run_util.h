@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace vilog::e2e {
 
@@ -108,6 +109,52 @@ inline std::optional<Eigen::Vector3d> truthAt(const std::vector<TumPose>& truth,
   const double s = static_cast<double>(stamp_ns - a.stamp_ns) /
                    static_cast<double>(it->stamp_ns - a.stamp_ns);
   return a.p_w_b + s * (it->p_w_b - a.p_w_b);
+}
+
+// A TUM pose as an isometry.
+inline Eigen::Isometry3d isometryOf(const TumPose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p.p_w_b;
+  T.linear() = Eigen::Quaterniond(p.values[6], p.values[3], p.values[4], p.values[5])
+                   .normalized()
+                   .toRotationMatrix();
+  return T;
+}
+
+// Drift: the position error of the estimated keyframe nearest to `t_s` after the truth's start,
+// the estimate anchored at its first keyframe's true pose (position and rotation; the truth's
+// 100 Hz sample at that stamp). NaN when the files do not allow it. `at_s` (optional) gets the
+// chosen keyframe's time after the truth's start.
+inline double anchoredDriftAt(const std::vector<TumPose>& est, const std::vector<TumPose>& truth,
+                              double t_s, double* at_s = nullptr) {
+  if (est.empty() || truth.empty()) return std::nan("");
+  const TumPose* g0 = nullptr;
+  for (const TumPose& g : truth) {
+    if (g.stamp_ns == est.front().stamp_ns) g0 = &g;
+  }
+  if (g0 == nullptr) return std::nan("");
+  const Eigen::Isometry3d T_anchor = isometryOf(*g0) * isometryOf(est.front()).inverse();
+  const std::int64_t t_ns = truth.front().stamp_ns + static_cast<std::int64_t>(t_s * 1e9);
+  const TumPose* nearest = &est.front();
+  for (const TumPose& e : est) {
+    if (std::llabs(e.stamp_ns - t_ns) < std::llabs(nearest->stamp_ns - t_ns)) nearest = &e;
+  }
+  const std::optional<Eigen::Vector3d> p_true = truthAt(truth, nearest->stamp_ns);
+  if (!p_true) return std::nan("");
+  if (at_s != nullptr) *at_s = nsToSeconds(nearest->stamp_ns - truth.front().stamp_ns);
+  return (T_anchor * nearest->p_w_b - *p_true).norm();
+}
+
+// The length of the true path between two stamps (100 Hz samples).
+inline double pathLength(const std::vector<TumPose>& truth, std::int64_t from_ns, std::int64_t to_ns) {
+  double length = 0.0;
+  const TumPose* previous = nullptr;
+  for (const TumPose& g : truth) {
+    if (g.stamp_ns < from_ns || g.stamp_ns > to_ns) continue;
+    if (previous != nullptr) length += (g.p_w_b - previous->p_w_b).norm();
+    previous = &g;
+  }
+  return length;
 }
 
 // Position error of one estimated pose against the truth (no alignment: the estimate is in the
