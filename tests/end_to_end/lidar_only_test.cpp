@@ -3,6 +3,7 @@
 // frame-to-frame point-to-plane factors hold the IMU's drift. Urban 120 s: the 30 s static start,
 // then 90 s of driving. The bound is the issue's required LI drift, 1 % of the distance driven
 // (issue 11 asks it of the 1200 s run; the figures are in docs/benchmarks.md).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <string>
@@ -40,7 +41,9 @@ fs::path LidarOnlyRun::root_;
 std::string LidarOnlyRun::run_log_, LidarOnlyRun::sim_log_;
 int LidarOnlyRun::run_status_ = -1, LidarOnlyRun::sim_status_ = -1;
 
-TEST_F(LidarOnlyRun, DriftStaysWithinOnePercentOfTheDistance) {
+// One test (gtest_discover_tests runs each test in a process of its own: two would simulate and
+// run twice).
+TEST_F(LidarOnlyRun, DriftWithinOnePercentAndLidarActiveWhileDriving) {
   ASSERT_EQ(run_status_, 0) << run_log_;
   ASSERT_EQ(sim_status_, 0) << sim_log_;
   const std::vector<TumPose> est = readTum(root_ / "run" / "trajectory.tum");
@@ -55,10 +58,8 @@ TEST_F(LidarOnlyRun, DriftStaysWithinOnePercentOfTheDistance) {
             << " s (" << 100.0 * drift / distance << " %)\n";
   ASSERT_GT(distance, 50.0);  // the run drives
   EXPECT_LT(drift, 0.01 * distance);
-}
 
-TEST_F(LidarOnlyRun, LidarIsActiveInEveryDrivingWindow) {
-  ASSERT_EQ(run_status_, 0) << run_log_;
+  // The LiDAR is active in every window once the vehicle drives.
   const std::vector<std::string> rows = readLines(root_ / "run" / "topology.csv");
   ASSERT_GT(rows.size(), 2u);
   const std::vector<std::string> header = splitCsv(rows.front());

@@ -24,7 +24,7 @@ constexpr const char* kSensors =
     "sensors:\n"
     "  imu0: {plugin: imu}\n"
     "  cam0: {plugin: camera}\n"
-    "  lidar0: {plugin: lidar}\n"
+    "  lidar0: {plugin: lidar, T_b_l: {p: [0.042, -0.018, -0.063]}}\n"
     "  gnss0: {plugin: gnss}\n";
 
 std::string simConfig() {
