@@ -299,8 +299,23 @@ class FixtureRun {
   }
 
   // --- results ---
-  std::size_t windows() const { return graph_ != nullptr ? graph_->windowsSolved() : 0; }
-  std::int64_t keyframes() const { return graph_ != nullptr ? graph_->keyframesCreated() : 0; }
+  std::size_t windows() const { return graph_ != nullptr ? graph_->windowsSolved() : windows_; }
+  std::int64_t keyframes() const {
+    return graph_ != nullptr ? graph_->keyframesCreated() : keyframes_;
+  }
+  /// The run is over and its kernel about to go: keeps the counts, forgets the kernel's objects
+  /// (the results above stay readable after runFixture() returns).
+  void detach() {
+    if (graph_ != nullptr) {
+      windows_ = graph_->windowsSolved();
+      keyframes_ = graph_->keyframesCreated();
+    }
+    forgetKernel();
+  }
+  void forgetKernel() {
+    graph_ = nullptr;
+    states_ = nullptr;
+  }
   const std::map<std::string, int>& emitted() const { return emitted_; }
   const std::map<char, int>& byModality() const { return by_modality_; }
   const std::map<std::string, Tally>& factorTallies() const { return factor_tallies_; }
@@ -697,6 +712,8 @@ class FixtureRun {
   std::vector<std::string> errors_;
   std::vector<std::string> digest_;
   std::optional<InputFault> fault_;
+  std::size_t windows_ = 0;
+  std::int64_t keyframes_ = 0;
   Tally bad_input_;
   int bad_absorbed_ = 0;
   int bad_refused_ = 0;
@@ -944,10 +961,15 @@ RunResult runFixture(const SensorCheckOptions& options, const FactorCheckOptions
     kernel::EstimatorRunOptions run_options;
     run_options.progress = false;
     kernel::EstimatorRun estimator(assembly, run_options);
+    struct Detach {  // before the estimator (and with it the graph manager) goes
+      FixtureRun& run;
+      ~Detach() { run.detach(); }
+    } detach{run};
     estimator.execute();
   } catch (const std::exception& e) {
     result.failure = std::string("the fixture run stopped: ") + e.what();
   }
+  run.forgetKernel();  // when the estimator could not even be made
   spdlog::set_level(level);
   return result;
 }
