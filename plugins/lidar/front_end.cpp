@@ -7,8 +7,8 @@ namespace vilog::lidar {
 FrontEndSweep runFrontEnd(PointCloud sweep, const FrontEndOptions& options) {
   if (options.rings_from_elevation) assignRingsFromElevation(sweep, *options.rings_from_elevation);
   FrontEndSweep out;
-  out.filtered = voxelFilter(sweep, options.voxel);
-  out.plane_points = extractPlanePoints(out.filtered, options.planes).points;
+  out.map = std::make_unique<PlaneMap>(voxelFilter(sweep, options.voxel));
+  out.plane_points = extractPlanePoints(out.map->cloud(), out.map->index(), options.planes).points;
   return out;
 }
 

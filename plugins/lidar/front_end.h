@@ -2,6 +2,9 @@
 #include <optional>
 #include <vector>
 
+#include <memory>
+
+#include "plane_association.h"
 #include "plane_points.h"
 #include "ring_from_elevation.h"
 #include "vilog/measurements/point_cloud.h"
@@ -18,10 +21,11 @@ struct FrontEndOptions {
   PlanePointOptions planes;
 };
 
-/// The filtered sweep (the cloud a later frame's points are associated against) and its plane
-/// points (indices into `filtered`).
+/// The filtered sweep as a map (the cloud a later frame's points are associated against, with
+/// its k-d tree: built once, used for the plane points and for association) and its plane
+/// points (indices into map->cloud()).
 struct FrontEndSweep {
-  PointCloud filtered;
+  std::unique_ptr<PlaneMap> map;
   std::vector<PlanePoint> plane_points;
 };
 

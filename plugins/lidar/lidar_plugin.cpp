@@ -3,16 +3,17 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <set>
 #include <cmath>
 #include <variant>
 
+#include "front_end.h"
 #include "lidar_factor.h"
 #include "sweep_deskew.h"
 #include "vilog/errors.h"
 #include "vilog/factors/extrinsic_prior.h"
 #include "vilog/so3.h"
 #include "vilog/state_names.h"
-#include "voxel_filter.h"
 
 namespace vilog::lidar {
 namespace {
@@ -68,6 +69,19 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   log_ = context.log;
   options_ = readLidarOptions(params, context.config_path);
   book_ = std::make_unique<CorrespondenceBook>(options_.max_points_per_pair);
+  front_end_ = FrontEndOptions{};
+  front_end_.voxel.leaf_m = options_.voxel_m;
+  front_end_.voxel.min_range_m = options_.min_range_m;
+  front_end_.planes.neighbours = options_.plane_neighbours;
+  front_end_.planes.min_neighbours = std::max(3, options_.plane_neighbours * 2 / 3);
+  front_end_.planes.max_neighbour_distance_m = options_.plane_search_m;
+  front_end_.planes.max_sigma_m = options_.plane_max_distance_m * 0.6;
+  association_ = AssociationOptions{};
+  association_.fit.neighbours = options_.plane_neighbours;
+  association_.fit.max_neighbour_distance_m = options_.plane_search_m;
+  association_.fit.max_point_distance_m = options_.plane_max_distance_m;
+  association_.max_pairs = options_.max_points_per_pair;
+  association_.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
   pending_.clear();
   frames_.clear();
   last_stamp_.reset();
@@ -209,9 +223,6 @@ void LidarPlugin::processPending() {
 
 void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
   if (!context_.graph->keyframe(sweep.keyframe)) return;  // left the window meanwhile
-  VoxelFilterOptions voxel;
-  voxel.leaf_m = options_.voxel_m;
-  voxel.min_range_m = options_.min_range_m;
   Frame frame;
   frame.keyframe = sweep.keyframe;
   frame.stamp = sweep.keyframe_stamp;
@@ -221,25 +232,19 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
       imu && imu->navStateAt(sweep.keyframe_stamp, nav)) {
     frame.omega_meas = nav.omega_b + nav.bias_gyro;
   }
-  PointCloud map = voxelFilter(deskewed, voxel);
-  PlanePointOptions plane;
-  plane.neighbours = options_.plane_neighbours;
-  plane.min_neighbours = std::max(3, options_.plane_neighbours * 2 / 3);
-  plane.max_neighbour_distance_m = options_.plane_search_m;
-  plane.max_sigma_m = options_.plane_max_distance_m * 0.6;
-  const PlanePointResult planes = extractPlanePoints(map, plane);
+  FrontEndSweep front = runFrontEnd(std::move(deskewed), front_end_);
   // At most one plane point per plane voxel: the first (the map is ordered by voxel).
-  std::map<std::array<long, 3>, bool> taken;
+  std::set<std::array<long, 3>> taken;
   const double cell = options_.plane_voxel_m;
   std::vector<PlanePoint> thinned;
-  for (const PlanePoint& p : planes.points) {
+  for (const PlanePoint& p : front.plane_points) {
     const std::array<long, 3> key{static_cast<long>(std::floor(p.p_l.x() / cell)),
                                   static_cast<long>(std::floor(p.p_l.y() / cell)),
                                   static_cast<long>(std::floor(p.p_l.z() / cell))};
-    if (taken.emplace(key, true).second) thinned.push_back(p);
+    if (taken.insert(key).second) thinned.push_back(p);
   }
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
-  frame.map = std::make_unique<PlaneMap>(std::move(map));
+  frame.map = std::move(front.map);
   debug(at(sweep.cloud.stamp) + "keyframe " + std::to_string(sweep.keyframe) + ", " +
         std::to_string(frame.map->cloud().points.size()) + " map points, " +
         std::to_string(frame.plane_points.size()) + " plane points");
@@ -287,12 +292,6 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
   if (options_.estimate_extrinsic) calibration.extrinsic_block = state_names::extrinsic(name_);
   if (options_.estimate_dt) calibration.dt_block = state_names::timeOffset(name_);
 
-  AssociationOptions association;
-  association.fit.neighbours = options_.plane_neighbours;
-  association.fit.max_neighbour_distance_m = options_.plane_search_m;
-  association.fit.max_point_distance_m = options_.plane_max_distance_m;
-  association.max_pairs = options_.max_points_per_pair;
-  association.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
 
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   int added = 0;
@@ -304,7 +303,7 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
     if (!T_w_bj) continue;
     const Pose T_lj_li = T_b_l.inverse() * T_w_bj->inverse() * (*T_w_bi) * T_b_l;
     const std::vector<PlaneCorrespondence> found =
-        associatePlanes(frame_i.plane_points, T_lj_li, *frame_j.map, association);
+        associatePlanes(frame_i.plane_points, T_lj_li, *frame_j.map, association_);
     for (const PlaneCorrespondence& c : found) {
       const CorrespondenceKey key{frame_i.keyframe, c.point, frame_j.keyframe};
       const CorrespondenceBook::Offer offer = book_->offer(key);

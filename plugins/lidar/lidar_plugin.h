@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "correspondence_book.h"
+#include "front_end.h"
 #include "lidar_options.h"
 #include "plane_association.h"
 #include "plane_points.h"
@@ -115,6 +116,8 @@ class LidarPlugin final : public SensorPlugin {
   std::deque<Sweep> pending_;
   std::map<KeyframeId, Frame> frames_;
   std::unique_ptr<CorrespondenceBook> book_;
+  FrontEndOptions front_end_;        // from options_, in configure()
+  AssociationOptions association_;
   std::optional<Timestamp> last_stamp_;
   long sweeps_seen_ = 0;
   bool priors_emitted_ = false;

@@ -46,6 +46,8 @@ class PlaneMap {
   /// The plane through the nearest points of p_j, when it is valid.
   std::optional<FittedPlane> fitPlane(const Eigen::Vector3d& p_j, const PlaneFitOptions& options) const;
   const PointCloud& cloud() const { return cloud_; }
+  /// Its k-d tree (over cloud()): the plane points of the same cloud are found with it too.
+  const PointIndex& index() const { return *index_; }
 
  private:
   PointCloud cloud_;

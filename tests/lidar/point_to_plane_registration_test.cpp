@@ -90,7 +90,7 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
     for (int c = 0; c < 4; ++c) in >> M(r, c);
   const Pose T_target_source_ref = Pose::fromMatrix(M);
 
-  const PlaneMap map(target.filtered);
+  const PlaneMap& map = *target.map;
   const RegistrationResult result = registerPointToPlane(source.plane_points, map, Pose{});
   const Pose error = T_target_source_ref.inverse() * result.T_target_source;
   std::printf("fast_gicp pair: p = (%.4f, %.4f, %.4f), error %.4f m, %.3f deg, %d pairs, %d rounds\n",
@@ -102,7 +102,7 @@ TEST(PointToPlaneRegistration, FastGicpPairWithinItsTolerances) {
   EXPECT_LT(so3::log(error.q).norm(), 1.0 * kDeg);
 
   // Backward, as fast_gicp's test also does: the target onto the source, inverted.
-  const PlaneMap source_map(source.filtered);
+  const PlaneMap& source_map = *source.map;
   const RegistrationResult backward = registerPointToPlane(target.plane_points, source_map, Pose{});
   const Pose backward_error = T_target_source_ref.inverse() * backward.T_target_source.inverse();
   std::printf("fast_gicp pair backward: error %.4f m, %.3f deg\n", backward_error.p.norm(), so3::log(backward_error.q).norm() / kDeg);
@@ -115,7 +115,7 @@ TEST(PointToPlaneRegistration, KittiPairNearTheReferenceIcp) {
   const std::string dir = test::sharedData("lidar/kitti_hdl64_patchworkpp/");
   const FrontEndSweep source = frontEnd(readKittiBin(dir + "000001.bin"), test::kittiRingOptions());
   const FrontEndSweep target = frontEnd(readKittiBin(dir + "000000.bin"), test::kittiRingOptions());
-  const PlaneMap map(target.filtered);
+  const PlaneMap& map = *target.map;
   const RegistrationResult result = registerPointToPlane(source.plane_points, map, Pose{});
   const Eigen::Vector3d yaw_pitch_roll = so3::yawPitchRoll(result.T_target_source.q.toRotationMatrix());
   std::printf("KITTI pair: p = (%.4f, %.4f, %.4f), ypr (%.3f, %.3f, %.3f) deg, %d pairs, %d rounds\n",
