@@ -2,9 +2,10 @@
 # of the paper's building00), speed = the real i2Nav-Robot street00 odometer profile (built into
 # the sim plugin from street00_speed_10hz.txt beside this file). Sensor suite of the i2Nav-Robot:
 # ADIS16465 IMU (front-right-down body), left camera, AT128-mounted LiDAR pose, GNSS antenna.
-# This file is the suite: the topology files beside it (urban_ig.yaml, urban_i.yaml) run it. With
-# all four sensors it is the simulator's full data set; the camera and LiDAR plugins are later
-# issues, so `vilog run` on this file itself says that no plugin named 'camera' is found (exit 2).
+# This file is the suite: the topology files beside it (urban_ig.yaml, urban_i.yaml,
+# urban_li.yaml, urban_lig.yaml) run it. With all four sensors it is the simulator's full data
+# set; the camera plugin is a later issue, so `vilog run` on this file itself says that no plugin
+# named 'camera' is found (exit 2).
 #   vilog sim configs/sim/urban.yaml --out out/urban_data --set source.duration_s=60 --set source.seed=7
 #   vilog run configs/sim/urban_ig.yaml --set source.duration_s=60 --set source.seed=7
 source:
