@@ -110,6 +110,19 @@ ParamSchema lidarParameters() {
           .greaterThan(0.0)
           .range(0.0, 10.0)
           .unit("m"),
+      ParamSpec::real("plane_min_planarity",
+                      "smallest (sqrt(l1) - sqrt(l0)) / sqrt(l2) of a plane fit's neighbour scatter "
+                      "(eigenvalues l0 <= l1 <= l2): 1 for a flat patch, 0 for a line (a pole's or a "
+                      "trunk's neighbours), whose plane is any plane containing it")
+          .withDefault("0.5")
+          .range(0.0, 1.0),
+      ParamSpec::integer("flat_patch_neighbours",
+                         "a plane point is used only when this many of its nearest map points (within "
+                         "plane_search_m) are flat too (within plane_max_distance_m of one plane): "
+                         "a few neighbours of a curved surface such as a tree's crown fit a plane "
+                         "within the noise and bias the point-to-plane distance; 0 turns the check off")
+          .withDefault("16")
+          .range(0, 200),
       ParamSpec::integer("max_points_per_pair",
                          "point-to-plane factors of one keyframe against one earlier keyframe")
           .withDefault("50")
@@ -166,6 +179,11 @@ LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefi
   o.plane_neighbours = read(params, "plane_neighbours", o.plane_neighbours, prefix);
   o.plane_search_m = read(params, "plane_search_m", o.plane_search_m, prefix);
   o.plane_max_distance_m = read(params, "plane_max_distance_m", o.plane_max_distance_m, prefix);
+  o.plane_min_planarity = read(params, "plane_min_planarity", o.plane_min_planarity, prefix);
+  o.flat_patch_neighbours = read(params, "flat_patch_neighbours", o.flat_patch_neighbours, prefix);
+  if (o.flat_patch_neighbours > 0 && o.flat_patch_neighbours < 3) {
+    throw ConfigError(joinKey(prefix, "flat_patch_neighbours"), "0 (no check) or at least 3 (a plane)");
+  }
   o.max_points_per_pair = read(params, "max_points_per_pair", o.max_points_per_pair, prefix);
   o.point_sigma_m = read(params, "point_sigma_m", o.point_sigma_m, prefix);
   o.pairs_back = read(params, "pairs_back", o.pairs_back, prefix);

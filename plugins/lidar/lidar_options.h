@@ -28,6 +28,8 @@ struct LidarOptions {
   int plane_neighbours = 8;
   double plane_search_m = 4.0;      // how far a plane fit's neighbours are searched
   double plane_max_distance_m = 0.05;  // largest point-to-fitted-plane distance of a plane fit
+  double plane_min_planarity = 0.5;    // smallest (√λ1 − √λ0) / √λ2 of a plane fit
+  int flat_patch_neighbours = 16;      // a plane point's wider patch (isFlatPatch); 0: not checked
   int max_points_per_pair = 50;     // N of issue 11
   double point_sigma_m = 0.05;      // σ of a point-to-plane distance
   int pairs_back = 2;               // j ∈ {i−1, …, i−pairs_back} of the LiDAR keyframes

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <set>
+#include <sstream>
 #include <cmath>
 #include <variant>
 
@@ -76,10 +77,16 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   front_end_.planes.min_neighbours = std::max(3, options_.plane_neighbours * 2 / 3);
   front_end_.planes.max_neighbour_distance_m = options_.plane_search_m;
   front_end_.planes.max_sigma_m = options_.plane_max_distance_m * 0.6;
+  front_end_.planes.min_planarity = options_.plane_min_planarity;
   association_ = AssociationOptions{};
   association_.fit.neighbours = options_.plane_neighbours;
   association_.fit.max_neighbour_distance_m = options_.plane_search_m;
   association_.fit.max_point_distance_m = options_.plane_max_distance_m;
+  association_.fit.min_planarity = options_.plane_min_planarity;
+  flat_patch_ = FlatPatchOptions{};
+  flat_patch_.neighbours = options_.flat_patch_neighbours;
+  flat_patch_.max_neighbour_distance_m = options_.plane_search_m;
+  flat_patch_.max_distance_m = options_.plane_max_distance_m;
   association_.max_pairs = options_.max_points_per_pair;
   association_.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
   pending_.clear();
@@ -241,7 +248,10 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
     const std::array<long, 3> key{static_cast<long>(std::floor(p.p_l.x() / cell)),
                                   static_cast<long>(std::floor(p.p_l.y() / cell)),
                                   static_cast<long>(std::floor(p.p_l.z() / cell))};
-    if (taken.insert(key).second) thinned.push_back(p);
+    if (taken.count(key) != 0) continue;
+    if (flat_patch_.neighbours > 0 && !isFlatPatch(front.map->cloud(), front.map->index(), p, flat_patch_)) continue;
+    taken.insert(key);
+    thinned.push_back(p);
   }
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
   frame.map = std::move(front.map);
@@ -336,8 +346,13 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
   if (added > 0 && options_.degenerate_min_eigenvalue > 0.0) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(information);
     const double smallest = es.eigenvalues()(0);
-    debug("keyframe " + std::to_string(frame_i.keyframe) + ": " + std::to_string(added) +
-          " correspondence(s), smallest information eigenvalue " + std::to_string(smallest));
+    {
+      const Eigen::Matrix<double, 6, 1> v = es.eigenvectors().col(0);
+      std::ostringstream text;
+      text << "keyframe " << frame_i.keyframe << ": " << added << " correspondence(s), smallest information "
+           << "eigenvalue " << smallest << " along [" << v.transpose().format(Eigen::IOFormat(3, 0, ", ")) << "] (w: δp, δθ·L)";
+      debug(text.str());
+    }
     if (smallest < options_.degenerate_min_eigenvalue) {
       context_.graph->flagDegenerate(name_, frame_i.keyframe, smallest);
     }

@@ -118,6 +118,7 @@ class LidarPlugin final : public SensorPlugin {
   std::unique_ptr<CorrespondenceBook> book_;
   FrontEndOptions front_end_;        // from options_, in configure()
   AssociationOptions association_;
+  FlatPatchOptions flat_patch_;
   std::optional<Timestamp> last_stamp_;
   long sweeps_seen_ = 0;
   bool priors_emitted_ = false;

@@ -24,7 +24,10 @@ std::optional<FittedPlane> PlaneMap::fitPlane(const Eigen::Vector3d& p_j, const 
   if (found < options.neighbours) return std::nullopt;
   const LocalPlane plane = fitLocalPlane(cloud_, indices);
   const double ratio = plane.eigenvalues(1) > 0 ? plane.eigenvalues(0) / plane.eigenvalues(1) : 1.0;
-  if (plane.max_distance_m > options.max_point_distance_m || ratio > options.max_eigen_ratio) return std::nullopt;
+  if (plane.max_distance_m > options.max_point_distance_m || ratio > options.max_eigen_ratio ||
+      plane.planarity < options.min_planarity) {
+    return std::nullopt;
+  }
   FittedPlane out;
   out.n_j = plane.normal;
   out.d_j = plane.d;

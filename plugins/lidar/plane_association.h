@@ -19,11 +19,15 @@ class PointIndex;
 ///   max_neighbour_distance_m   all of them must be this near the query point.
 ///   max_point_distance_m       every one within this distance of the fitted plane.
 ///   max_eigen_ratio            λ0 / λ1 of their scatter at most this (a patch, not a blob).
+///   min_planarity              (√λ1 − √λ0) / √λ2 at least this (a patch, not a line: the
+///                              neighbours of a pole or a trunk lie along a vertical line, and
+///                              the "plane" through them is any plane containing it).
 struct PlaneFitOptions {
   int neighbours = 8;
   double max_neighbour_distance_m = 1.0;
   double max_point_distance_m = 0.05;
   double max_eigen_ratio = 0.05;
+  double min_planarity = 0.0;
 };
 
 /// A plane of frame j: n_j·x_j + d_j = 0, |n_j| = 1.

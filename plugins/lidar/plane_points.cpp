@@ -1,6 +1,7 @@
 #include "plane_points.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -56,6 +57,23 @@ PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& i
     result.points.push_back(out);
   }
   return result;
+}
+
+bool isFlatPatch(const PointCloud& cloud, const PointIndex& index, const PlanePoint& point,
+                 const FlatPatchOptions& options) {
+  if (options.min_neighbours < 3 || options.neighbours < options.min_neighbours) {
+    throw std::invalid_argument("isFlatPatch: need 3 <= min_neighbours <= neighbours");
+  }
+  std::vector<int> neighbours;
+  std::vector<float> squared;
+  const int found = index.nearest(point.p_l.cast<float>(), options.neighbours,
+                                  static_cast<float>(options.max_neighbour_distance_m), neighbours, squared);
+  if (found < options.min_neighbours) return false;
+  const LocalPlane plane = fitLocalPlane(cloud, neighbours);
+  const double min_cos = std::cos(options.max_normal_angle_deg * 3.14159265358979323846 / 180.0);
+  return plane.sigma_m <= options.max_sigma_m && plane.max_distance_m <= options.max_distance_m &&
+         plane.planarity >= options.min_planarity &&
+         std::abs(plane.normal.dot(point.n_l)) >= min_cos;
 }
 
 PlanePointResult extractPlanePoints(const PointCloud& cloud, const PlanePointOptions& options) {

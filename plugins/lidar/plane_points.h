@@ -64,4 +64,26 @@ PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& i
 /// The same with an index built here.
 PlanePointResult extractPlanePoints(const PointCloud& cloud, const PlanePointOptions& options = {});
 
+/// Whether a plane point's surface is flat over a wider patch than its own fit: its `neighbours`
+/// nearest points of the cloud within max_neighbour_distance_m (fewer than min_neighbours: not
+/// flat; a far facade's sparse rings give fewer, over metres) with a spread
+/// off their plane √λ0 ≤ max_sigma_m (the RMS: the largest distance of many noisy points grows
+/// with their number) and none farther than max_distance_m, planarity ≥ min_planarity, and that
+/// plane's normal within max_normal_angle_deg of the point's own. A few neighbours of a curved surface fit a plane
+/// within the noise (a tree's crown, r ≈ 2 m, over its 8 nearest 0.4 m voxels bends by ~3 cm),
+/// and a point of frame i compared with such a chord plane of frame j is off by about that,
+/// always to the same side: a bias, not noise. Over 16 neighbours the crown bends by decimetres;
+/// a facade or the ground stays flat.
+struct FlatPatchOptions {
+  int neighbours = 16;
+  int min_neighbours = 10;
+  double max_neighbour_distance_m = 4.0;
+  double max_sigma_m = 0.03;
+  double max_distance_m = 0.1;
+  double min_planarity = 0.3;
+  double max_normal_angle_deg = 10.0;
+};
+bool isFlatPatch(const PointCloud& cloud, const PointIndex& index, const PlanePoint& point,
+                 const FlatPatchOptions& options = {});
+
 }  // namespace vilog::lidar

@@ -1,10 +1,13 @@
 #include "plane_points.h"
 
 #include <cmath>
+#include <iostream>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "lidar_test_scene.h"
+#include "point_index.h"
 #include "ring_from_elevation.h"
 #include "scan_files.h"
 #include "voxel_filter.h"
@@ -65,6 +68,69 @@ TEST(PlanePoints, OneRingsNeighboursAreRejected) {
   // (Only where the line bends at a corner of the room do two segments span a plane.)
   EXPECT_LT(relabelled_result.points.size(), static_cast<std::size_t>(relabelled_result.tested / 50));
   EXPECT_EQ(relabelled_result.one_ring, 0);
+}
+
+// A tree's crown (a sphere of r = 2.2 m, 7 m ahead) in the room, scanned with 2 cm range noise
+// and filtered to the plugin's 0.4 m map voxels: the plane-point fit (8 neighbours) takes much of
+// the crown for a plane, the wider patch (16 neighbours) takes at most 1 in 20 of those (the urban
+// scene's crowns otherwise bias the point-to-plane distances by ~3 cm, all to one side), and
+// keeps most of the walls, floor and ceiling away from their edges.
+TEST(PlanePoints, ACurvedSurfaceFailsTheWiderPatchAndWallsPassIt) {
+  const test::BoxRoom room;
+  const Eigen::Vector3d centre(7.0, 0.5, 0.5);
+  const double radius = 2.2;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  PointCloud cloud;
+  const std::vector<double> elevations = test::beams(16, -15, 15);
+  for (int c = 0; c < 1024; ++c) {
+    const double azimuth = 2 * M_PI * c / 1024;
+    for (std::size_t r = 0; r < elevations.size(); ++r) {
+      const double e = elevations[r] * M_PI / 180;
+      const Eigen::Vector3d dir(std::cos(e) * std::cos(azimuth), std::cos(e) * std::sin(azimuth), std::sin(e));
+      double t = room.hit(Eigen::Vector3d::Zero(), dir);
+      const double b = dir.dot(centre), disc = b * b - (centre.squaredNorm() - radius * radius);
+      if (disc > 0 && b - std::sqrt(disc) > 0) t = std::min(t, b - std::sqrt(disc));
+      t += noise(rng);
+      LidarPoint p;
+      p.x = static_cast<float>(t * dir.x());
+      p.y = static_cast<float>(t * dir.y());
+      p.z = static_cast<float>(t * dir.z());
+      p.ring = static_cast<std::uint16_t>(r);
+      cloud.points.push_back(p);
+    }
+  }
+  VoxelFilterOptions voxel;
+  voxel.leaf_m = 0.4;
+  const PointCloud map = voxelFilter(cloud, voxel);
+  const PointIndex index(map);
+  PlanePointOptions narrow;
+  narrow.neighbours = 8;
+  narrow.min_neighbours = 5;
+  narrow.max_neighbour_distance_m = 4.0;
+  const PlanePointResult result = extractPlanePoints(map, index, narrow);
+  FlatPatchOptions wide;  // the plugin's defaults: 16 neighbours within 4 m, 5 cm
+  int crown = 0, crown_flat = 0, wall = 0, wall_flat = 0;
+  for (const PlanePoint& pp : result.points) {
+    const bool flat = isFlatPatch(map, index, pp, wide);
+    if ((pp.p_l - centre).norm() < radius + 0.2) {
+      ++crown;
+      crown_flat += flat;
+      continue;
+    }
+    const Eigen::Vector3d n = wallNormalTowardsInside(room, pp.p_l);
+    double edge = 1e9;
+    for (int a = 0; a < 3; ++a)
+      if (n(a) == 0) edge = std::min({edge, std::abs(pp.p_l(a) - room.lo(a)), std::abs(pp.p_l(a) - room.hi(a))});
+    if (edge < 2.0 || (pp.p_l - centre).norm() < radius + 2.0) continue;  // edges, and the crown's shadow
+    ++wall;
+    wall_flat += flat;
+  }
+  std::cout << "[ flat patch ] crown " << crown_flat << "/" << crown << " walls " << wall_flat << "/" << wall << "\n";
+  ASSERT_GT(crown, 20) << "the narrow fit passes part of the crown: nothing to reject otherwise";
+  EXPECT_LE(crown_flat, crown / 20);
+  ASSERT_GT(wall, 300);
+  EXPECT_GT(wall_flat, 0.8 * wall);
 }
 
 TEST(PlanePoints, ScatteredPointsAreNotPlanar) {
