@@ -1,5 +1,6 @@
 #include "plane_association.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -22,6 +23,22 @@ std::optional<FittedPlane> PlaneMap::fitPlane(const Eigen::Vector3d& p_j, const 
   const int found = index_->nearest(p_j.cast<float>(), options.neighbours,
                                     static_cast<float>(options.max_neighbour_distance_m), indices, squared);
   if (found < options.neighbours) return std::nullopt;
+  // The nearest points of a far facade lie on one ring, metres from the next: a line, or across
+  // a building's corner a bent line whose "plane" is the ring's cone (normal ~90° off the
+  // facade's). Once more with more of them, which reach the next ring; else no plane.
+  auto rings = [&]() {
+    std::vector<std::uint16_t> r;
+    r.reserve(indices.size());
+    for (int k : indices) r.push_back(cloud_.points[static_cast<std::size_t>(k)].ring);
+    std::sort(r.begin(), r.end());
+    return std::unique(r.begin(), r.end()) - r.begin();
+  };
+  if (rings() < options.min_rings) {
+    if (options.widen_for_rings <= 1) return std::nullopt;
+    index_->nearest(p_j.cast<float>(), options.neighbours * options.widen_for_rings,
+                    static_cast<float>(options.max_neighbour_distance_m), indices, squared);
+    if (rings() < options.min_rings) return std::nullopt;
+  }
   const LocalPlane plane = fitLocalPlane(cloud_, indices);
   const double ratio = plane.eigenvalues(1) > 0 ? plane.eigenvalues(0) / plane.eigenvalues(1) : 1.0;
   if (plane.max_distance_m > options.max_point_distance_m || ratio > options.max_eigen_ratio ||
@@ -33,7 +50,7 @@ std::optional<FittedPlane> PlaneMap::fitPlane(const Eigen::Vector3d& p_j, const 
   out.d_j = plane.d;
   out.max_distance_m = plane.max_distance_m;
   out.eigen_ratio = ratio;
-  out.support = found;
+  out.support = static_cast<int>(indices.size());
   return out;
 }
 

@@ -22,12 +22,19 @@ class PointIndex;
 ///   min_planarity              (√λ1 − √λ0) / √λ2 at least this (a patch, not a line: the
 ///                              neighbours of a pole or a trunk lie along a vertical line, and
 ///                              the "plane" through them is any plane containing it).
+///   min_rings                  the neighbours must come from at least this many rings (a
+///                              cloud without rings, all 0, never passes 2: set 1).
+///   widen_for_rings            when they do not, search again for this many times as many: a
+///                              far facade's nearest points lie on one ring, metres from the
+///                              next (1: no second search).
 struct PlaneFitOptions {
   int neighbours = 8;
   double max_neighbour_distance_m = 1.0;
   double max_point_distance_m = 0.05;
   double max_eigen_ratio = 0.05;
   double min_planarity = 0.0;
+  int min_rings = 2;
+  int widen_for_rings = 2;
 };
 
 /// A plane of frame j: n_j·x_j + d_j = 0, |n_j| = 1.

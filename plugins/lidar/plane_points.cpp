@@ -12,7 +12,7 @@ namespace vilog::lidar {
 
 PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& index,
                                     const PlanePointOptions& options) {
-  if (options.neighbours < 3 || options.min_neighbours < 3 || options.stride < 1 ||
+  if (options.neighbours < 3 || options.min_neighbours < 3 || options.stride < 1 || options.widen_for_rings < 1 ||
       options.min_rings < 1 || !(options.max_neighbour_distance_m > 0))
     throw std::invalid_argument("extractPlanePoints: neighbours and min_neighbours must be >= 3, "
                                 "stride and min_rings >= 1, max_neighbour_distance_m > 0");
@@ -32,13 +32,21 @@ PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& i
       ++result.too_few_neighbours;
       continue;
     }
-    rings.clear();
-    for (int k : neighbours) rings.push_back(cloud.points[static_cast<std::size_t>(k)].ring);
-    std::sort(rings.begin(), rings.end());
-    const auto distinct = std::unique(rings.begin(), rings.end()) - rings.begin();
-    if (distinct < options.min_rings) {
-      ++result.one_ring;
-      continue;
+    auto distinctRings = [&]() {
+      rings.clear();
+      for (int k : neighbours) rings.push_back(cloud.points[static_cast<std::size_t>(k)].ring);
+      std::sort(rings.begin(), rings.end());
+      return std::unique(rings.begin(), rings.end()) - rings.begin();
+    };
+    if (distinctRings() < options.min_rings) {
+      if (options.widen_for_rings > 1 && found == options.neighbours) {
+        index.nearest(Eigen::Vector3f(p.x, p.y, p.z), options.neighbours * options.widen_for_rings,
+                      static_cast<float>(options.max_neighbour_distance_m), neighbours, squared);
+      }
+      if (distinctRings() < options.min_rings) {
+        ++result.one_ring;
+        continue;
+      }
     }
     const LocalPlane plane = fitLocalPlane(cloud, neighbours);
     if (plane.sigma_m > options.max_sigma_m || plane.planarity < options.min_planarity) {
@@ -69,7 +77,12 @@ bool isFlatPatch(const PointCloud& cloud, const PointIndex& index, const PlanePo
   const int found = index.nearest(point.p_l.cast<float>(), options.neighbours,
                                   static_cast<float>(options.max_neighbour_distance_m), neighbours, squared);
   if (found < options.min_neighbours) return false;
-  const LocalPlane plane = fitLocalPlane(cloud, neighbours);
+  LocalPlane plane = fitLocalPlane(cloud, neighbours);
+  if (plane.planarity < options.min_planarity && found == options.neighbours) {  // one ring of a far facade
+    index.nearest(point.p_l.cast<float>(), 2 * options.neighbours, static_cast<float>(options.max_neighbour_distance_m),
+                  neighbours, squared);
+    plane = fitLocalPlane(cloud, neighbours);
+  }
   const double min_cos = std::cos(options.max_normal_angle_deg * 3.14159265358979323846 / 180.0);
   return plane.sigma_m <= options.max_sigma_m && plane.max_distance_m <= options.max_distance_m &&
          plane.planarity >= options.min_planarity &&

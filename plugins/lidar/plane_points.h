@@ -34,6 +34,10 @@ struct PlanePoint {
 ///   min_rings                  the neighbours must come from at least this many rings: one
 ///                              ring's neighbours are collinear (a scan line), their "plane" is
 ///                              any plane through the line.
+///   widen_for_rings            when the `neighbours` nearest come from fewer than min_rings
+///                              rings, search again for this many times as many (within the same
+///                              distance): a far facade's rings are metres apart and its nearest
+///                              points all lie on one ring; 1 turns the second search off.
 ///   max_sigma_m                largest spread off the plane (√λ0).
 ///   min_planarity              smallest (√λ1 − √λ0) / √λ2.
 ///   stride                     test every stride-th point only.
@@ -42,6 +46,7 @@ struct PlanePointOptions {
   int min_neighbours = 6;
   double max_neighbour_distance_m = 1.0;
   int min_rings = 2;
+  int widen_for_rings = 2;
   double max_sigma_m = 0.03;
   double min_planarity = 0.5;
   int stride = 1;

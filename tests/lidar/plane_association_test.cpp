@@ -27,6 +27,7 @@ PointCloud planeGrid(const Eigen::Vector3d& n, double d, double noise_m, unsigne
       lp.x = static_cast<float>(p.x());
       lp.y = static_cast<float>(p.y());
       lp.z = static_cast<float>(p.z());
+      lp.ring = static_cast<std::uint16_t>(b + 30);  // a row of the grid a ring
       cloud.points.push_back(lp);
     }
   return cloud;
@@ -43,6 +44,40 @@ TEST(PlaneAssociation, FitsThePlaneNearAPoint) {
   EXPECT_NEAR(plane->d_j, 1.5, 1e-6);
   EXPECT_EQ(plane->support, PlaneFitOptions{}.neighbours);
   EXPECT_LT(plane->max_distance_m, 1e-6);
+}
+
+// One ring of a far building's corner: two facades meet at (20, 30), the ring runs along both at
+// one height, the next ring is 3 m higher (a 16-beam LiDAR's spacing at ~90 m). The nearest
+// points near the corner lie on a bent line, which spans a horizontal "plane" with no point off
+// it — the ring's cone, ~90° from either facade. It is no plane: the neighbours must come from
+// two rings, and with the next ring's points the corner is not flat.
+TEST(PlaneAssociation, ARingAcrossACornerIsNoPlane) {
+  PointCloud cloud;
+  for (int ring = 0; ring < 2; ++ring) {
+    const float z = 3.0f * static_cast<float>(ring);
+    for (int k = 0; k <= 20; ++k) {
+      LidarPoint a;  // the facade y = 30, x from 12 to 20
+      a.x = 12.0f + 0.4f * static_cast<float>(k);
+      a.y = 30.0f;
+      a.z = z;
+      a.ring = static_cast<std::uint16_t>(ring);
+      cloud.points.push_back(a);
+      LidarPoint b;  // the facade x = 20, y from 30 to 38
+      b.x = 20.0f;
+      b.y = 30.0f + 0.4f * static_cast<float>(k);
+      b.z = z;
+      b.ring = static_cast<std::uint16_t>(ring);
+      cloud.points.push_back(b);
+    }
+  }
+  const PlaneMap map(std::move(cloud));
+  PlaneFitOptions options;
+  options.max_neighbour_distance_m = 4.0;
+  EXPECT_FALSE(map.fitPlane(Eigen::Vector3d(20.0, 30.0, 0.0), options).has_value());
+  // Along one facade, away from the corner, the two rings span the facade's plane.
+  const auto facade = map.fitPlane(Eigen::Vector3d(14.0, 30.0, 1.5), options);
+  ASSERT_TRUE(facade.has_value());
+  EXPECT_NEAR(std::abs(facade->n_j.y()), 1.0, 1e-6);
 }
 
 TEST(PlaneAssociation, RejectsAPlaneWhosePointsSpreadOffIt) {
