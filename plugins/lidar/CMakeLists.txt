@@ -1,6 +1,7 @@
 # lidar: the LiDAR front end (issue 11): rings from elevation for data without them, voxel
-# down-sampling, plane points by local PCA, plane association against another frame's cloud, and
-# a pose-only point-to-plane registration (Ceres, analytic Jacobian) for the real-data tests.
+# down-sampling, plane points by local PCA, plane association against another frame's cloud, a
+# pose-only point-to-plane registration (Ceres, analytic Jacobian) for the real-data tests, and
+# a ray's depth off a map (ray_depth, behind the plugin's depth_provider service).
 #
 # Only PCL's common and kdtree components are used, and only in point_index.cpp: its headers
 # (FLANN, Boost) stay out of every header here. These two components need neither VTK nor MPI.
@@ -13,6 +14,7 @@ set(VILOG_LIDAR_FRONTEND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/ring_from_scan_order.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/voxel_filter.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/local_plane.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ray_depth.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plane_association.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/point_to_plane_residual.cpp
@@ -35,6 +37,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/factor.cmake)
 # The sensor plugin itself: options and the SensorPlugin over the front end and the factor.
 vilog_add_plugin_objects(vilog_plugin_lidar_objects
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lidar_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lidar_plugin.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/lidar_depth_provider.cpp
   LIBRARIES vilog_lidar_frontend vilog_lidar_factor yaml-cpp Eigen3::Eigen)
 target_include_directories(vilog_plugin_lidar_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 vilog_add_plugin(vilog_plugin_lidar SOURCES plugin.cpp

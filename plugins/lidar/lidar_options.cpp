@@ -133,6 +133,72 @@ ParamSchema lidarParameters() {
           .greaterThan(0.0)
           .range(0.0, 1000.0)
           .unit("m"),
+      ParamSpec::map(
+          "depth",
+          "the depth_provider service (a camera's feature depth): a keyframe's de-skewed map near "
+          "a ray, the nearest surface along it, a PCA plane and the ray-plane intersection",
+          {ParamSpec::boolean("offer",
+                              "offer the service (with two LiDARs the first in the config that "
+                              "offers it answers, the others skip)")
+               .withDefault("true"),
+           ParamSpec::real("radius_m", "a map point is near the ray within radius_m + radius_per_m * range")
+               .withDefault("0.3")
+               .greaterThan(0.0)
+               .range(0.0, 10.0)
+               .unit("m"),
+           ParamSpec::real("radius_per_m",
+                           "the growth of that radius with range (about the beams' spacing: 16 "
+                           "beams over 30 deg are 2 deg, 0.035 m/m, apart)")
+               .withDefault("0.03")
+               .range(0.0, 1.0),
+           ParamSpec::integer("min_support", "fewest points of the surface a plane is fitted to")
+               .withDefault("6")
+               .range(4, 10000),
+           ParamSpec::real("gap_m",
+                           "points near the ray split into surfaces at a gap along it of more "
+                           "than gap_m + gap_per_m * range")
+               .withDefault("1.0")
+               .greaterThan(0.0)
+               .range(0.0, 100.0)
+               .unit("m"),
+           ParamSpec::real("gap_per_m", "the growth of that gap with range")
+               .withDefault("0.05")
+               .range(0.0, 1.0),
+           ParamSpec::integer("min_rings",
+                              "fewest rings the surface's points must come from (one ring's points "
+                              "are a line, or an arc on the ground)")
+               .withDefault("2")
+               .range(1, 1000),
+           ParamSpec::real("max_sigma_m", "largest RMS distance of the surface's points from its plane")
+               .withDefault("0.05")
+               .greaterThan(0.0)
+               .range(0.0, 10.0)
+               .unit("m"),
+           ParamSpec::real("max_eigen_ratio",
+                           "largest l0 / l1 of their scatter (eigenvalues l0 <= l1 <= l2): a line "
+                           "(one ring) or a blob is not a plane")
+               .withDefault("0.05")
+               .greaterThan(0.0)
+               .range(0.0, 1.0),
+           ParamSpec::real("max_incidence_deg",
+                           "largest angle between the ray and the plane's normal (grazing beyond)")
+               .withDefault("75.0")
+               .greaterThan(0.0)
+               .range(0.0, 89.0)
+               .unit("deg"),
+           ParamSpec::real("extrinsic_sigma_m",
+                           "T_b_l's translation uncertainty (per axis) the depth's sigma takes in; 0: "
+                           "the plane fit's alone")
+               .withDefault("0.0")
+               .range(0.0, 10.0)
+               .unit("m"),
+           ParamSpec::real("extrinsic_sigma_deg",
+                           "T_b_l's rotation uncertainty (per axis) the depth's sigma takes in (0.5 deg "
+                           "is 17 cm at 20 m); 0: the plane fit's alone")
+               .withDefault("0.0")
+               .range(0.0, 180.0)
+               .unit("deg")})
+          .withDefault("{}"),
   };
 }
 
@@ -172,6 +238,21 @@ LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefi
   o.degenerate_min_eigenvalue =
       read(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
   o.degenerate_length_m = read(params, "degenerate_length_m", o.degenerate_length_m, prefix);
+  const YAML::Node depth = child(params, "depth");
+  const std::string depth_prefix = joinKey(prefix, "depth");
+  o.offer_depth = read(depth, "offer", o.offer_depth, depth_prefix);
+  RayDepthOptions& d = o.depth;
+  d.radius_m = read(depth, "radius_m", d.radius_m, depth_prefix);
+  d.radius_per_m = read(depth, "radius_per_m", d.radius_per_m, depth_prefix);
+  d.min_support = read(depth, "min_support", d.min_support, depth_prefix);
+  d.gap_m = read(depth, "gap_m", d.gap_m, depth_prefix);
+  d.gap_per_m = read(depth, "gap_per_m", d.gap_per_m, depth_prefix);
+  d.min_rings = read(depth, "min_rings", d.min_rings, depth_prefix);
+  d.max_sigma_m = read(depth, "max_sigma_m", d.max_sigma_m, depth_prefix);
+  d.max_eigen_ratio = read(depth, "max_eigen_ratio", d.max_eigen_ratio, depth_prefix);
+  d.max_incidence_deg = read(depth, "max_incidence_deg", d.max_incidence_deg, depth_prefix);
+  d.extrinsic_sigma_m = read(depth, "extrinsic_sigma_m", d.extrinsic_sigma_m, depth_prefix);
+  d.extrinsic_sigma_deg = read(depth, "extrinsic_sigma_deg", d.extrinsic_sigma_deg, depth_prefix);
   return o;
 }
 

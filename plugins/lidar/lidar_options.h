@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ray_depth.h"
 #include "vilog/parameters.h"
 #include "vilog/pose.h"
 
@@ -33,6 +34,8 @@ struct LidarOptions {
   int pairs_back = 2;               // j ∈ {i−1, …, i−pairs_back} of the LiDAR keyframes
   double degenerate_min_eigenvalue = 50.0;  // see lidarParameters()
   double degenerate_length_m = 10.0;
+  bool offer_depth = true;          // depth.offer: offer the depth_provider service
+  RayDepthOptions depth;            // depth.*: how it reads a ray's depth off a keyframe's map
 };
 
 /// The declared parameters (Plugin::parameters()).

@@ -62,7 +62,9 @@ std::vector<PlanePoint> balancedByNormal(const std::vector<PlanePoint>& points, 
 }  // namespace
 
 LidarPlugin::LidarPlugin() = default;
-LidarPlugin::~LidarPlugin() = default;
+LidarPlugin::~LidarPlugin() {
+  if (depth_) depth_->detach();
+}
 
 void LidarPlugin::configure(const YAML::Node& params, const PluginContext& context) {
   name_ = context.instance.empty() ? "lidar" : context.instance;
@@ -92,6 +94,25 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
 void LidarPlugin::initialize(const SensorContext& context) {
   context_ = context;
   if (log_ == nullptr) log_ = context.log;
+  if (depth_) depth_->detach();
+  depth_ = std::make_shared<LidarDepthProvider>(options_.depth, [this](KeyframeId kf) {
+    LidarDepthProvider::KeyframeMap out;
+    const auto it = frames_.find(kf);
+    if (it == frames_.end() || !it->second.map) return out;
+    out.map_l = &it->second.map->cloud();
+    out.T_b_l = currentTbl();
+    return out;
+  });
+  if (options_.offer_depth && context.services != nullptr) {
+    if (context.services->find(DepthProvider::kName) != nullptr) {
+      if (log_ != nullptr) {
+        log_->info("lidar sensor '" + name_ + "': another sensor offers the depth_provider service already; this "
+                   "one does not");
+      }
+    } else {
+      context.services->offer(DepthProvider::kName, depth_);
+    }
+  }
   if (context.states == nullptr) return;
   if (options_.estimate_extrinsic) {
     double x[7];

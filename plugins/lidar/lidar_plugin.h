@@ -9,6 +9,7 @@
 
 #include "correspondence_book.h"
 #include "front_end.h"
+#include "lidar_depth_provider.h"
 #include "lidar_options.h"
 #include "plane_association.h"
 #include "plane_points.h"
@@ -45,6 +46,13 @@ namespace vilog::lidar {
 /// `degenerate_min_eigenvalue` flags the frame degenerate (GraphAccess::flagDegenerate;
 /// topology.csv), apart from culling.
 ///
+/// Depth service: initialize() offers a LidarDepthProvider as `depth_provider` (unless
+/// `depth.offer` is false): depth along a ray of a keyframe whose map this plugin holds, put
+/// into b_k with the current T_b_l. With two LiDARs the first in config order offers it and a
+/// later one finds the name taken, logs so and offers nothing (its maps are not merged in).
+/// The provider is not thread-safe (it reads frames_); the plugin's destructor detaches it, so a
+/// consumer still holding it gets nothing rather than a dangling map.
+///
 /// Calibration: `calib/<name>/extrinsic` (T_b_l) and `calib/<name>/dt` when estimated, each
 /// with its initial-guess prior (ExtrinsicPrior, ScalarPrior) added once; the kernel holds what a
 /// window cannot observe. report(): `<name>.extrinsic` [x, y, z, qx, qy, qz, qw] (T_b_l),
@@ -77,6 +85,8 @@ class LidarPlugin final : public SensorPlugin {
   }
 
   const LidarOptions& options() const { return options_; }
+  /// The depth service this plugin made in initialize() (offered or not), nullptr before.
+  std::shared_ptr<LidarDepthProvider> depthProvider() const { return depth_; }
   /// LiDAR keyframes with a map (de-skewed and filtered) in the window.
   std::size_t frameCount() const { return frames_.size(); }
 
@@ -122,6 +132,7 @@ class LidarPlugin final : public SensorPlugin {
   long sweeps_seen_ = 0;
   bool priors_emitted_ = false;
   mutable std::shared_ptr<ImuPropagation> propagation_;
+  std::shared_ptr<LidarDepthProvider> depth_;
 };
 
 }  // namespace vilog::lidar

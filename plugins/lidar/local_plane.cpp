@@ -28,7 +28,8 @@ LocalPlane fitLocalPlane(const PointCloud& cloud, const std::vector<int>& indice
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(scatter);
   plane.eigenvalues = eig.eigenvalues().cwiseMax(0.0);
-  plane.normal = eig.eigenvectors().col(0).normalized();
+  plane.axes = eig.eigenvectors();
+  plane.normal = plane.axes.col(0).normalized();
   if (plane.normal.dot(plane.centroid) > 0) plane.normal = -plane.normal;
   plane.d = -plane.normal.dot(plane.centroid);
   const Eigen::Vector3d s = plane.eigenvalues.cwiseSqrt();

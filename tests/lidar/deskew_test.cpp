@@ -20,6 +20,7 @@
 
 #include "imu_propagator.h"
 #include "sim_source.h"
+#include "truth_propagation.h"
 #include "vilog/pose.h"
 #include "vilog/time.h"
 
@@ -46,38 +47,7 @@ Pose truthPose(const YAML::Node& node) {
   return Pose::fromMatrix(T);
 }
 
-// A propagation answering with the simulator's truth (ω_b of the trajectory, zero biases), with
-// a settable coverage; counts the navStatesAt() calls.
-class TruthPropagation final : public ImuPropagation {
- public:
-  TruthPropagation(const Trajectory& trajectory, Timestamp start_ns)
-      : trajectory_(trajectory), start_ns_(start_ns) {}
-
-  bool navStateAt(Timestamp t, NavSample& out) const override {
-    if (t > covered_ || t < refuse_before_) return false;
-    const sim::KinematicState x = trajectory_.at(toSeconds(t - start_ns_));
-    out.stamp = t;
-    out.T_w_b = x.pose();
-    out.v_w = x.v_w_b;
-    out.omega_b = x.omega_b;
-    out.acc_w = x.a_w_b;
-    return true;
-  }
-  std::size_t navStatesAt(const Timestamp* stamps, std::size_t count, NavSample* out) const override {
-    ++calls_;
-    return ImuPropagation::navStatesAt(stamps, count, out);
-  }
-  Timestamp coveredUntil() const override { return covered_; }
-  bool preintegrate(Timestamp, Timestamp, PreintegratedDelta&) const override { return false; }
-
-  Timestamp covered_ = kTimestampMax;
-  Timestamp refuse_before_ = kTimestampMin;
-  mutable int calls_ = 0;
-
- private:
-  const Trajectory& trajectory_;
-  Timestamp start_ns_;
-};
+using test::TruthPropagation;
 
 // The fastest yaw turn of `mav` (seed 1), one sweep across its peak, and the IMU readings up to
 // just after the sweep: generated once for all tests (the LiDAR is ray-cast for that sweep only,

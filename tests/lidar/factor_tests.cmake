@@ -14,3 +14,9 @@ target_include_directories(test_lidar_factor PRIVATE ${PROJECT_SOURCE_DIR}/tests
 vilog_add_test(test_lidar_deskew
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/deskew_test.cpp
   LIBRARIES vilog_lidar_factor vilog_plugin_sim_objects vilog_plugin_imu_objects)
+# The plugin's depth service (lidar_depth_provider) on simulated urban sweeps made as the plugin
+# makes its keyframe maps (the de-skew, the voxel filter; the simulator's classes for the sweeps
+# and the truth), and through the plugin itself (it offers the service).
+vilog_add_test(test_lidar_depth
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/depth_provider_test.cpp
+  LIBRARIES vilog_plugin_lidar_objects vilog_lidar_frontend vilog_lidar_factor vilog_plugin_sim_objects)
