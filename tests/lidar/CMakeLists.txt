@@ -21,3 +21,16 @@ endif()
 
 # The PCL-free pieces: test_lidar_factor, test_lidar_deskew.
 include(${CMAKE_CURRENT_SOURCE_DIR}/factor_tests.cmake)
+
+# The depth service in a run of `vilog`: a test sensor plugin asks it along a camera's rays. The
+# plugin is built into this folder's binary dir (never into the real plugin folder, never
+# installed) and loaded by plugin_paths.
+set(lidar_test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+vilog_add_plugin(vilog_test_depth_probe SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/plugins/depth_probe.cpp
+                 OUTPUT_DIRECTORY ${lidar_test_plugin_dir} NO_INSTALL)
+vilog_add_test(test_lidar_depth_run SOURCES depth_service_run_test.cpp
+  LIBRARIES vilog_plugin_sim_objects LABELS end_to_end)
+target_compile_definitions(test_lidar_depth_run PRIVATE VILOG_LIDAR_TEST_PLUGIN_DIR="${lidar_test_plugin_dir}")
+target_include_directories(test_lidar_depth_run PRIVATE ${PROJECT_SOURCE_DIR}/tests/end_to_end)
+add_dependencies(test_lidar_depth_run vilog_test_depth_probe vilog_plugin_sim vilog_plugin_folder vilog_plugin_imu
+                 vilog_plugin_lidar)
