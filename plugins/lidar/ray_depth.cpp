@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,7 @@ namespace vilog::lidar {
 
 RayDepthResult depthAlongRay(const PointCloud& map_l, const Pose& T_b_l, const Eigen::Vector3d& o_b,
                              const Eigen::Vector3d& d_b, double max_range_m, const RayDepthOptions& options) {
+  if (options.min_support < 4) throw std::invalid_argument("depthAlongRay: min_support must be >= 4");
   RayDepthResult result;
   if (!o_b.allFinite() || !d_b.allFinite() || !std::isfinite(max_range_m) || !(max_range_m > 0.0)) {
     return result;  // kBadInput

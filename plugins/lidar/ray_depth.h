@@ -1,6 +1,4 @@
 #pragma once
-#include <optional>
-
 #include <Eigen/Core>
 
 #include "vilog/measurements/point_cloud.h"
@@ -86,6 +84,7 @@ struct RayDepthResult {
 /// the incidence angle. Never the keyframe pose's uncertainty (the depth is in b_k). With the
 /// extrinsic terms at 0 it is the fit's alone: an error of T_b_l moves the map against b by far
 /// more at range (0.5° is 17 cm at 20 m) and the consumer must allow for it.
+/// Throws std::invalid_argument when options.min_support < 4 (σ needs n − 3 > 0).
 RayDepthResult depthAlongRay(const PointCloud& map_l, const Pose& T_b_l, const Eigen::Vector3d& o_b,
                              const Eigen::Vector3d& d_b, double max_range_m, const RayDepthOptions& options);
 

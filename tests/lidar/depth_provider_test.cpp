@@ -346,7 +346,7 @@ TEST_F(UrbanDepth, RaysIntoTheSkyGetNothing) {
     answered += c.answer.outcome == RayDepthOutcome::kAnswered;
   }
   std::cout << "[ info ] " << open << " grid rays into the sky, " << answered << " answered\n";
-  EXPECT_LE(answered, open / 100);
+  EXPECT_LE(answered, open / 1000);  // a roof's edge in a far cone, at most
 }
 
 TEST_F(UrbanDepth, AnUnknownKeyframeOrAWallBehindTheOriginGetsNothing) {
