@@ -3,8 +3,9 @@
 // plugin `test_depth_probe` (plugins/depth_probe.cpp), loaded from this folder's build, finds
 // the LiDAR's `depth_provider` through the kernel's service registry at its first use and asks
 // it, for one keyframe per window, along a camera's rays (the suite's camera place, looking
-// ahead). Its answers are checked against the simulator's ray-cast truth at the keyframe's true
-// pose (the truth only evaluates). The maps are de-skewed through the IMU plugin's propagation;
+// ahead), and again once the keyframe has left the window (nothing then). Its answers are
+// checked against the simulator's ray-cast truth at the keyframe's true pose (the truth only
+// evaluates). The maps are de-skewed through the IMU plugin's propagation;
 // the LiDAR is told its calibration as a calibrated rig would be (T_b_l and dt held at the
 // simulator's values, in the config): the depth's σ is the plane fit's, and an estimated T_b_l
 // still off by tenths of a degree would move the map by more than that (docs/benchmarks.md).
@@ -70,6 +71,10 @@ TEST(DepthServiceRun, ACameraLikeProbeGetsDepthsWithinThreeSigmaOfTheTruth) {
   const YAML::Node summary = YAML::LoadFile((root / "run" / "summary.json").string());
   ASSERT_TRUE(summary["calibration"]["probe0.provider_found"].IsDefined()) << log;
   EXPECT_EQ(summary["calibration"]["probe0.provider_found"][0].as<double>(), 1.0);
+  // Rays answered for a keyframe, asked again once it left the window: nothing.
+  ASSERT_TRUE(summary["calibration"]["probe0.asked_after_leaving"].IsDefined()) << log;
+  EXPECT_GT(summary["calibration"]["probe0.asked_after_leaving"][0].as<double>(), 1000.0);
+  EXPECT_EQ(summary["calibration"]["probe0.answered_after_leaving"][0].as<double>(), 0.0);
 
   // The truth: the same scenario, in process.
   YAML::Node params = YAML::Clone(suite["source"]);
@@ -118,7 +123,9 @@ TEST(DepthServiceRun, ACameraLikeProbeGetsDepthsWithinThreeSigmaOfTheTruth) {
   std::cout << "[ info ] " << keyframes << " keyframes, " << rays << " rays, " << answered << " answered, "
             << 100.0 * share << " % within 3 sigma, " << into_sky << " into the sky; median |error| "
             << 1e3 * median(errors) << " mm (" << 1e3 * median(errors_driving) << " mm after 35 s), median sigma "
-            << 1e3 * median(sigmas) << " mm\n";
+            << 1e3 * median(sigmas) << " mm; asked again after leaving the window "
+            << summary["calibration"]["probe0.asked_after_leaving"][0].as<double>() << ", answered "
+            << summary["calibration"]["probe0.answered_after_leaving"][0].as<double>() << "\n";
   ASSERT_GT(keyframes, 20);
   ASSERT_GT(answered, 300);
   EXPECT_GE(share, kWithinThreeSigma);

@@ -7,13 +7,17 @@
 // looking along `forward_b` (with `down_b` its image's down), `fov_deg` wide and as many
 // degrees tall per pixel. Every ray asked goes into the CSV file `out`:
 //   keyframe,stamp_ns,ox,oy,oz,dx,dy,dz,answered,depth_m,sigma_m,nx,ny,nz,support
-// report(): `<name>.provider_found` [0/1], `<name>.rays` [count], `<name>.answered` [count].
+// Once a keyframe it asked about has left the window (marginalised), it asks again along the
+// rays answered for it then.
+// report(): `<name>.provider_found` [0/1], `<name>.rays` [count], `<name>.answered` [count],
+// `<name>.asked_after_leaving` [count], `<name>.answered_after_leaving` [count].
 // It consumes no data (the simulator serves it a stream of a GNSS kind, ignored), never holds
 // a window back and emits no factor. It includes only the SDK.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -75,6 +79,17 @@ class DepthProbe final : public vilog::SensorPlugin {
 
   void emit(vilog::WindowBatch&) override {
     const std::vector<vilog::KeyframeInfo> keyframes = context_.graph->keyframes();
+    // Keyframes asked about that have left the window: the rays answered then, again.
+    for (auto it = answered_rays_.begin(); it != answered_rays_.end();) {
+      if (!keyframes.empty() && it->first >= keyframes.front().id) break;
+      if (provider_) {
+        for (const Eigen::Vector3d& d : it->second) {
+          ++asked_after_leaving_;
+          answered_after_leaving_ += provider_->depthAlongRay(it->first, origin_b_, d, max_range_m_).has_value();
+        }
+      }
+      it = answered_rays_.erase(it);
+    }
     if (static_cast<int>(keyframes.size()) <= keyframes_back_) return;
     const vilog::KeyframeInfo kf = keyframes[keyframes.size() - 1 - static_cast<std::size_t>(keyframes_back_)];
     if (!asked_.insert(kf.id).second) return;
@@ -89,6 +104,7 @@ class DepthProbe final : public vilog::SensorPlugin {
         const std::optional<vilog::DepthEstimate> e = provider_->depthAlongRay(kf.id, origin_b_, d, max_range_m_);
         ++rays_;
         answered_ += e.has_value();
+        if (e) answered_rays_[kf.id].push_back(d);
         out_ << kf.id << ',' << kf.stamp << ',' << origin_b_.x() << ',' << origin_b_.y() << ',' << origin_b_.z()
              << ',' << d.x() << ',' << d.y() << ',' << d.z() << ',' << (e ? 1 : 0) << ',' << (e ? e->depth_m : 0.0)
              << ',' << (e ? e->sigma_m : 0.0) << ',' << (e ? e->normal_k.x() : 0.0) << ','
@@ -102,7 +118,9 @@ class DepthProbe final : public vilog::SensorPlugin {
   std::vector<vilog::ReportValue> report() const override {
     return {{name_ + ".provider_found", {provider_ ? 1.0 : 0.0}},
             {name_ + ".rays", {static_cast<double>(rays_)}},
-            {name_ + ".answered", {static_cast<double>(answered_)}}};
+            {name_ + ".answered", {static_cast<double>(answered_)}},
+            {name_ + ".asked_after_leaving", {static_cast<double>(asked_after_leaving_)}},
+            {name_ + ".answered_after_leaving", {static_cast<double>(answered_after_leaving_)}}};
   }
 
  private:
@@ -116,7 +134,8 @@ class DepthProbe final : public vilog::SensorPlugin {
   std::shared_ptr<vilog::DepthProvider> provider_;
   std::set<vilog::KeyframeId> asked_;
   std::ofstream out_;
-  long rays_ = 0, answered_ = 0;
+  std::map<vilog::KeyframeId, std::vector<Eigen::Vector3d>> answered_rays_;
+  long rays_ = 0, answered_ = 0, asked_after_leaving_ = 0, answered_after_leaving_ = 0;
 };
 
 }  // namespace vilog_test
