@@ -293,6 +293,11 @@ Report checkFactor(const Factor& factor, kernel::StateRegistryImpl& registry,
     for (const std::string& name : names) manifolds.push_back(registry.manifold(name));
     ceres::NumericDiffOptions diff_options;
     diff_options.relative_step_size = options.relative_step_size;
+    // GradientChecker differentiates by Ridders' method, from an initial step of this times
+    // |x| halved down: Ceres' default 1e-2 starts so far out on a strongly nonlinear factor
+    // (a reprojection of a point 5 m away: 3 cm and 0.3 rad steps) that the extrapolation
+    // misses by percents; 1e-3 agrees to 1e-10 there and on the other factors.
+    diff_options.ridders_relative_initial_step_size = options.ridders_relative_initial_step_size;
     const ceres::GradientChecker checker(&cost, &manifolds, diff_options);
     ceres::GradientChecker::ProbeResults results;
     bool ok = checker.Probe(parameters.data(), options.jacobian_relative_precision, &results);

@@ -16,6 +16,7 @@ namespace vilog::conformance {
 ///   zero_residual_tolerance     max |e_i| at the consistent point (e is whitened: in σ).
 ///   jacobian_relative_precision GradientChecker's relative precision.
 ///   relative_step_size          of the central differences (ceres::NumericDiffOptions).
+///   ridders_relative_initial_step_size  where GradientChecker's Ridders differences start.
 ///   same_residual_tolerance     max |e_i(with J) − e_i(without J)| / max(1, |e_i|).
 ///   name_prefix                 the check names are `<prefix>.<check>` ("factor", "gnss0.factor").
 struct FactorCheckOptions {
@@ -24,6 +25,9 @@ struct FactorCheckOptions {
   double zero_residual_tolerance = 1e-8;
   double jacobian_relative_precision = 1e-5;
   double relative_step_size = 1e-6;
+  /// Ridders' initial step over |x| of GradientChecker's central differences (Ceres' default
+  /// 1e-2 is too far out for a reprojection: see factor_checks.cpp).
+  double ridders_relative_initial_step_size = 1e-3;
   double same_residual_tolerance = 1e-12;
   std::string name_prefix = "factor";
 };
