@@ -9,7 +9,9 @@
 ///   calib/<sensor>/extrinsic kPose  T_b_s = [p_b_s, q_b_s]
 ///   calib/<sensor>/dt        1-vector, s (t_true = t_stamp + dt)
 ///   calib/<sensor>/dt/<kf>   a per-keyframe offset, linked by a random-walk prior
-///   feat/<cam>/<id>          1-vector inverse depth, anchored at a keyframe
+///   feat/<cam>/<id>          1-vector inverse depth λ = 1/Z (1/m) of the point in the camera
+///                            frame of its anchor keyframe (Z along the optical axis), anchored
+///                            there; <id> the track id
 namespace vilog::state_names {
 
 inline std::string navPose(KeyframeId kf) { return "nav/" + std::to_string(kf) + "/pose"; }
