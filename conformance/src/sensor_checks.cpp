@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -162,17 +163,16 @@ class RecordingMarginalization final : public MarginalizationBatch {
  public:
   RecordingMarginalization(MarginalizationBatch& inner, FixtureRun& run, const std::string& sensor,
                            bool tested)
-      : inner_(inner), changes_(inner.changes(), run, sensor, tested) {}
+      : inner_(inner), run_(run), changes_(inner.changes(), run, sensor, tested) {}
   KeyframeId leaving() const override { return inner_.leaving(); }
   void marginalize(const std::string& block) override { inner_.marginalize(block); }
-  void reanchor(const std::string& block, KeyframeId new_anchor) override {
-    inner_.reanchor(block, new_anchor);
-  }
+  void reanchor(const std::string& block, KeyframeId new_anchor) override;
   WindowBatch& changes() override { return changes_; }
   RecordingBatch& recorded() { return changes_; }
 
  private:
   MarginalizationBatch& inner_;
+  FixtureRun& run_;
   RecordingBatch changes_;
 };
 
@@ -220,6 +220,11 @@ class FixtureRun {
   }
 
   void setTolerance(double tolerance) { tolerance_ = tolerance; }
+
+  /// A sensor re-anchored `block` in the onMarginalize() call whose factors are checked next:
+  /// the kernel moves the anchor once the call returns, the factors are expressed in the new one.
+  void reanchored(const std::string& block, KeyframeId anchor) { reanchored_[block] = anchor; }
+  void forgetReanchored() { reanchored_.clear(); }
 
   void consumed(Timestamp stamp) { stream_time_ = std::max(stream_time_, stamp); }
 
@@ -571,8 +576,84 @@ class FixtureRun {
       why = "truth.yaml has no value for block '" + name + "'";
       return std::nullopt;
     }
+    if (parts.size() == 3 && parts[0] == "feat") return featureTruth(parts, *info, truth, T_w_truth, no_world, why);
     why = "the kit knows no truth of block '" + name + "'";
     return std::nullopt;
+  }
+
+  // A feature's inverse depth feat/<cam>/<track id> (vilog/state_names.h: λ = 1/Z of the point
+  // in the camera frame of its anchor keyframe): the landmark its track follows
+  // (<cam>_tracks.csv beside truth.yaml: track_id,landmark_id,x_m,y_m,z_m in the ground truth's
+  // frame), seen from the true pose at the anchor keyframe through the true T_b_c.
+  std::optional<std::vector<double>> featureTruth(const std::vector<std::string>& parts,
+                                                  const BlockInfo& info, const SourceTruth& truth,
+                                                  const std::optional<Pose>& T_w_truth,
+                                                  const std::string& no_world, std::string& why) {
+    const std::string& camera = parts[1];
+    const std::map<std::uint64_t, Eigen::Vector3d>& landmarks = tracksOf(camera);
+    std::uint64_t id = 0;
+    try {
+      id = std::stoull(parts[2]);
+    } catch (const std::exception&) {
+      why = "feature block '" + info.name + "' has no track id";
+      return std::nullopt;
+    }
+    const auto landmark = landmarks.find(id);
+    if (landmark == landmarks.end()) {
+      why = "no landmark of track " + parts[2] + " in " + camera + "_tracks.csv";
+      return std::nullopt;
+    }
+    const auto moved = reanchored_.find(info.name);
+    const KeyframeId anchor_id = moved != reanchored_.end() ? moved->second : info.anchor;
+    const std::optional<KeyframeInfo> anchor = graph_->keyframe(anchor_id);
+    if (!anchor) {
+      why = "the anchor of '" + info.name + "' is not a keyframe of the window";
+      return std::nullopt;
+    }
+    // λ does not depend on the world frame: the truth's own frame serves.
+    (void)T_w_truth;
+    (void)no_world;
+    const std::optional<NavTruth> nav = truth.trajectory.at(anchor->stamp);
+    if (!nav) {
+      why = "no ground truth at keyframe " + std::to_string(anchor_id);
+      return std::nullopt;
+    }
+    const YAML::Node T = child(child(truth.sensors, camera), "T_b_c");
+    const auto p = numbers(child(T, "p"), 3);
+    const auto q = numbers(child(T, "q"), 4);
+    if (!p || !q) {
+      why = "truth.yaml has no T_b_c of camera '" + camera + "'";
+      return std::nullopt;
+    }
+    const Pose T_b_c(Eigen::Vector3d((*p)[0], (*p)[1], (*p)[2]),
+                     Eigen::Quaterniond((*q)[3], (*q)[0], (*q)[1], (*q)[2]).normalized());
+    const Eigen::Vector3d p_c = (nav->T_w_b * T_b_c).inverse() * landmark->second;
+    if (!(p_c.z() > 0.0)) {
+      why = "the landmark of '" + info.name + "' is behind its anchor camera";
+      return std::nullopt;
+    }
+    return std::vector<double>{1.0 / p_c.z()};
+  }
+
+  // The landmarks of a camera's tracks, read once from <cam>_tracks.csv (empty when absent).
+  const std::map<std::uint64_t, Eigen::Vector3d>& tracksOf(const std::string& camera) {
+    auto [it, fresh] = tracks_.try_emplace(camera);
+    if (!fresh) return it->second;
+    std::ifstream in(extras_dir_ / (camera + "_tracks.csv"));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+      std::istringstream row(line);
+      std::string field;
+      std::vector<std::string> f;
+      while (std::getline(row, field, ',')) f.push_back(field);
+      if (f.size() != 5) continue;
+      try {
+        it->second[std::stoull(f[0])] = Eigen::Vector3d(std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
+      } catch (const std::exception&) {
+      }
+    }
+    return it->second;
   }
 
   std::string describe(const std::string& sensor, FactorId id, const Factor& factor) const {
@@ -701,6 +782,8 @@ class FixtureRun {
   std::map<std::string, Timestamp> last_ready_;
   std::optional<std::pair<Timestamp, Pose>> first_keyframe_;
   std::optional<SourceTruth> truth_;
+  std::map<std::string, std::map<std::uint64_t, Eigen::Vector3d>> tracks_;
+  std::map<std::string, KeyframeId> reanchored_;
   std::string no_truth_;
   std::set<std::string> known_;
   std::map<std::string, std::int64_t> gone_;
@@ -720,6 +803,11 @@ class FixtureRun {
   std::vector<std::string> non_finite_states_;
   std::vector<std::string> seen_non_finite_;
 };
+
+void RecordingMarginalization::reanchor(const std::string& block, KeyframeId new_anchor) {
+  inner_.reanchor(block, new_anchor);
+  run_.reanchored(block, new_anchor);
+}
 
 FactorId RecordingBatch::add(std::shared_ptr<const Factor> factor) {
   if (tested_ && factor) run_.beforeAdd(sensor_, *factor);
@@ -796,9 +884,11 @@ class RecordingSensor final : public SensorPlugin {
       noted("onMarginalize()", [&] { inner_->onMarginalize(recording); });
     } catch (...) {
       run_.checkHandedOver(name_, recording.recorded().added());
+      run_.forgetReanchored();
       throw;
     }
     run_.checkHandedOver(name_, recording.recorded().added());
+    run_.forgetReanchored();
   }
   std::vector<ReportValue> report() const override {
     std::vector<ReportValue> values = noted("report()", [&] { return inner_->report(); });
