@@ -36,3 +36,10 @@ foreach(fixture lidar lidar_time_offset)
     COMMAND vilog check-plugin $<TARGET_FILE:vilog_plugin_lidar> --fixture ${fixtures}/${fixture}.yaml)
   set_tests_properties(conformance.${fixture} PROPERTIES LABELS "integration;conformance" TIMEOUT 600)
 endforeach()
+# The camera on its fixtures (noise-free urban 25 s; the true offset 0, and 15 ms), every
+# factor through the kit's checks, a feature's truth its track's landmark.
+foreach(fixture camera camera_time_offset)
+  add_test(NAME conformance.${fixture}
+    COMMAND vilog check-plugin $<TARGET_FILE:vilog_plugin_camera> --fixture ${fixtures}/${fixture}.yaml)
+  set_tests_properties(conformance.${fixture} PROPERTIES LABELS "integration;conformance" TIMEOUT 600)
+endforeach()

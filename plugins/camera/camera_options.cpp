@@ -1,0 +1,190 @@
+#include "camera_options.h"
+
+#include "vilog/errors.h"
+#include "vilog/pose_parameter.h"
+
+namespace vilog::camera {
+namespace {
+
+std::string joinKey(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+// `params[key]` by const access (yaml-cpp 0.7's non-const operator[] inserts keys).
+YAML::Node child(const YAML::Node& params, const std::string& key) {
+  if (!params || !params.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& c = params;
+  return c[key];
+}
+
+template <class T>
+T read(const YAML::Node& params, const std::string& key, T fallback, const std::string& prefix) {
+  const YAML::Node node = child(params, key);
+  if (!node || node.IsNull()) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(joinKey(prefix, key), "a value of the declared type");
+  }
+}
+
+template <class T>
+T required(const YAML::Node& params, const std::string& key, const std::string& prefix) {
+  const YAML::Node node = child(params, key);
+  if (!node || node.IsNull()) throw ConfigError(joinKey(prefix, key), "a value (required)");
+  return read<T>(params, key, T{}, prefix);
+}
+
+}  // namespace
+
+ParamSchema cameraParameters() {
+  return {
+      ParamSpec::real("rate_hz", "nominal frame rate (informational)")
+          .withDefault("10.0")
+          .greaterThan(0.0)
+          .range(0.0, 1000.0)
+          .unit("Hz"),
+      ParamSpec::map("intrinsics", "pinhole + radial-tangential model of the distorted pixels",
+                     {ParamSpec::real("fx", "focal length along u").required().greaterThan(0.0).unit("px"),
+                      ParamSpec::real("fy", "focal length along v").required().greaterThan(0.0).unit("px"),
+                      ParamSpec::real("cx", "principal point u").required().range(-1e5, 1e5).unit("px"),
+                      ParamSpec::real("cy", "principal point v").required().range(-1e5, 1e5).unit("px"),
+                      ParamSpec::integer("width", "image width").required().range(1, 100000).unit("px"),
+                      ParamSpec::integer("height", "image height").required().range(1, 100000).unit("px"),
+                      ParamSpec::vector("distortion", 5, "k1 k2 p1 p2 k3 (OpenCV's order)")
+                          .withDefault("[0, 0, 0, 0, 0]")
+                          .range(-10.0, 10.0)})
+          .required(),
+      ParamSpec::any("T_b_c",
+                     "camera to body (IMU) extrinsic: {p: [x, y, z], q: [x, y, z, w]} or "
+                     "{matrix: 4x4}; the initial guess when estimated")
+          .required(),
+      ParamSpec::boolean("estimate_extrinsic",
+                         "estimate T_b_c online as block calib/<sensor>/extrinsic")
+          .withDefault("true"),
+      ParamSpec::real("extrinsic_sigma_m", "prior standard deviation of T_b_c's translation")
+          .withDefault("0.05")
+          .greaterThan(0.0)
+          .range(0.0, 10.0)
+          .unit("m"),
+      ParamSpec::real("extrinsic_sigma_deg", "prior standard deviation of T_b_c's rotation")
+          .withDefault("2.0")
+          .greaterThan(0.0)
+          .range(0.0, 180.0)
+          .unit("deg"),
+      ParamSpec::map("dt", "camera clock offset, t_true = t_stamp + dt",
+                     {ParamSpec::real("init_s", "initial value (the constant when not estimated)")
+                          .withDefault("0.0")
+                          .range(-1.0, 1.0)
+                          .unit("s"),
+                      ParamSpec::boolean("estimate", "estimate it (see dt_mode)")
+                          .withDefault("false")})
+          .withDefault("{}"),
+      ParamSpec::string("dt_mode",
+                        "per_keyframe: one offset calib/<sensor>/dt/<kf> a camera keyframe linked "
+                        "by a random walk; shared: one offset calib/<sensor>/dt")
+          .withDefault("per_keyframe")
+          .oneOf({"per_keyframe", "shared"}),
+      ParamSpec::real("dt_sigma_s", "prior standard deviation of the first (or the shared) offset")
+          .withDefault("0.02")
+          .greaterThan(0.0)
+          .range(0.0, 1.0)
+          .unit("s"),
+      ParamSpec::real("dt_random_walk_sigma",
+                      "random walk of the per-keyframe offsets: sigma of their difference over "
+                      "one second")
+          .withDefault("0.001")
+          .greaterThan(0.0)
+          .range(0.0, 1.0)
+          .unit("s/sqrt(s)"),
+      ParamSpec::real("pixel_sigma_px", "standard deviation of a feature's pixel, per axis")
+          .withDefault("1.0")
+          .greaterThan(0.0)
+          .range(0.0, 100.0)
+          .unit("px"),
+      ParamSpec::integer("keyframe_every",
+                         "every k-th frame with features requests a keyframe at t_stamp + dt")
+          .withDefault("2")
+          .range(1, 1000),
+      ParamSpec::real("keyframe_tolerance_s",
+                      "a keyframe within this of a frame's time is reused, else one is made")
+          .withDefault("0.002")
+          .range(0.0, 0.1)
+          .unit("s"),
+      ParamSpec::real("min_depth_m", "a triangulated feature nearer than this is not used")
+          .withDefault("0.5")
+          .greaterThan(0.0)
+          .range(0.0, 1000.0)
+          .unit("m"),
+      ParamSpec::real("max_depth_m", "a triangulated feature farther than this is not used")
+          .withDefault("100.0")
+          .greaterThan(0.0)
+          .range(0.0, 100000.0)
+          .unit("m"),
+      ParamSpec::real("min_parallax_deg",
+                      "a feature is triangulated once its rays span at least this angle")
+          .withDefault("1.0")
+          .range(0.0, 90.0)
+          .unit("deg"),
+  };
+}
+
+std::string cameraExampleParameters() {
+  return "{intrinsics: {fx: 1064.895, fy: 1065.2546, cx: 801.4049, cy: 624.6878, width: 1600, "
+         "height: 1200, distortion: [-0.1516, 0.0942, 0.000169, -0.000142, -0.0229]}, "
+         "T_b_c: {p: [0.09, -0.2, -0.054], q: [0.5, 0.5, 0.5, 0.5]}, dt: {init_s: 0.0, "
+         "estimate: true}, pixel_sigma_px: 0.7}";
+}
+
+CameraOptions readCameraOptions(const YAML::Node& params, const std::string& prefix) {
+  CameraOptions o;
+  o.rate_hz = read(params, "rate_hz", o.rate_hz, prefix);
+  const YAML::Node K = child(params, "intrinsics");
+  const std::string k_prefix = joinKey(prefix, "intrinsics");
+  if (!K || !K.IsMap()) throw ConfigError(k_prefix, "the camera intrinsics (a map)");
+  o.intrinsics.fx = required<double>(K, "fx", k_prefix);
+  o.intrinsics.fy = required<double>(K, "fy", k_prefix);
+  o.intrinsics.cx = required<double>(K, "cx", k_prefix);
+  o.intrinsics.cy = required<double>(K, "cy", k_prefix);
+  o.intrinsics.width = required<int>(K, "width", k_prefix);
+  o.intrinsics.height = required<int>(K, "height", k_prefix);
+  const std::vector<double> d =
+      read(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0, 0.0}, k_prefix);
+  if (d.size() != 5) throw ConfigError(joinKey(k_prefix, "distortion"), "5 numbers: k1 k2 p1 p2 k3");
+  o.intrinsics.k1 = d[0];
+  o.intrinsics.k2 = d[1];
+  o.intrinsics.p1 = d[2];
+  o.intrinsics.p2 = d[3];
+  o.intrinsics.k3 = d[4];
+  const YAML::Node T = child(params, "T_b_c");
+  if (!T || T.IsNull()) throw ConfigError(joinKey(prefix, "T_b_c"), "the camera extrinsic T_b_c");
+  o.T_b_c = readPoseParameter(T, joinKey(prefix, "T_b_c"));
+  o.estimate_extrinsic = read(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
+  o.extrinsic_sigma_m = read(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
+  o.extrinsic_sigma_deg = read(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
+  const YAML::Node dt = child(params, "dt");
+  o.dt_init_s = read(dt, "init_s", o.dt_init_s, joinKey(prefix, "dt"));
+  o.estimate_dt = read(dt, "estimate", o.estimate_dt, joinKey(prefix, "dt"));
+  const std::string mode = read(params, "dt_mode", std::string("per_keyframe"), prefix);
+  if (mode == "per_keyframe") {
+    o.dt_mode = OffsetEstimation::kPerKeyframe;
+  } else if (mode == "shared") {
+    o.dt_mode = OffsetEstimation::kShared;
+  } else {
+    throw ConfigError(joinKey(prefix, "dt_mode"), "per_keyframe or shared");
+  }
+  o.dt_sigma_s = read(params, "dt_sigma_s", o.dt_sigma_s, prefix);
+  o.dt_random_walk_sigma = read(params, "dt_random_walk_sigma", o.dt_random_walk_sigma, prefix);
+  o.pixel_sigma_px = read(params, "pixel_sigma_px", o.pixel_sigma_px, prefix);
+  o.keyframe_every = read(params, "keyframe_every", o.keyframe_every, prefix);
+  o.keyframe_tolerance_s = read(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
+  o.min_depth_m = read(params, "min_depth_m", o.min_depth_m, prefix);
+  o.max_depth_m = read(params, "max_depth_m", o.max_depth_m, prefix);
+  if (!(o.min_depth_m < o.max_depth_m)) {
+    throw ConfigError(joinKey(prefix, "max_depth_m"), "more than min_depth_m");
+  }
+  o.min_parallax_deg = read(params, "min_parallax_deg", o.min_parallax_deg, prefix);
+  return o;
+}
+
+}  // namespace vilog::camera

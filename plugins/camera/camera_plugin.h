@@ -1,0 +1,141 @@
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "camera_options.h"
+#include "reprojection_factor.h"
+#include "vilog/sensor_plugin.h"
+
+namespace vilog::camera {
+
+/// The `camera` sensor plugin (modality V): inverse-depth features observed in camera keyframes
+/// (reprojection factors, eq. 6–8), with the camera-IMU extrinsic and the time offset estimated
+/// online. Input: feature frames (tracks with ids, distorted pixels, pixel velocities), as the
+/// simulator or a tracker gives them.
+///
+/// Frames: every feature is checked (finite, inside the image, undistortable) and undistorted
+/// to normalised coordinates; its pixel velocity goes through the inverse distortion Jacobian;
+/// its whitening is that Jacobian over pixel_sigma_px. Every `keyframe_every`-th frame with
+/// features asks for the keyframe at t_stamp + δt₀, δt₀ the offset estimate when asked (the
+/// newest keyframe's, per keyframe); the factor compensates δt − δt₀ (ReprojectionFactor), with
+/// δt₀ = t_kf − t_stamp of the keyframe it got (a reused keyframe is off by up to
+/// keyframe_tolerance_s). A
+/// frame whose keyframe cannot be had yet waits (a few; older ones are dropped). The other
+/// frames carry nothing the estimator uses (the tracks' ids already link the keyframes).
+///
+/// Features: a track seen on two or more camera keyframes of the window is triangulated from
+/// the current pose estimates (triangulate(): every ray, the parallax at least
+/// min_parallax_deg, in front of every camera by min_depth_m, nearer than max_depth_m in its
+/// anchor); then block feat/<name>/<track id> (λ = 1/Z in the anchor's camera frame) is created,
+/// anchored at its first keyframe, with one factor per later observation (belonging to that
+/// observing keyframe). Later observations add factors as they come. A factor culled by the
+/// policy is not offered again; a degraded frame gets none.
+///
+/// When a feature's anchor leaves the window it is either re-anchored or marginalised, never
+/// both: re-anchored (at its oldest observation whose factor is active, λ re-expressed there
+/// from the current estimate, every factor retired and re-made from the new anchor; the leaving
+/// observation's information is dropped, not counted twice) when its track is still seen on
+/// the newest camera keyframe and two observations with active factors stay; otherwise
+/// marginalised with all its factors and retired (its track id is not used again).
+///
+/// Calibration: `calib/<name>/extrinsic` (T_b_c) with its prior once (ExtrinsicPrior). The offset
+/// (when estimated) is one block calib/<name>/dt/<kf> per camera keyframe, initialised at the
+/// newest estimate, with the first one's prior (ScalarPrior) and a random walk between
+/// consecutive ones (OffsetRandomWalk, dt_random_walk_sigma); a keyframe's offset leaves the
+/// window marginalised with it. With dt_mode: shared, one block calib/<name>/dt and its prior.
+/// report(): `<name>.extrinsic` [x, y, z, qx, qy, qz, qw] (T_b_c), `<name>.dt_s` (the newest
+/// camera keyframe's offset) and `<name>.features` (feature blocks in the window).
+class CameraPlugin final : public SensorPlugin {
+ public:
+  CameraPlugin();
+  ~CameraPlugin() override;
+
+  ParamSchema parameters() const override { return cameraParameters(); }
+  std::string exampleParameters() const override { return cameraExampleParameters(); }
+  void configure(const YAML::Node& params, const PluginContext& context) override;
+
+  Modality modality() const override { return modality::kVisual; }
+  void initialize(const SensorContext& context) override;
+  /// A FeatureFrame; any other payload throws InputError. A frame whose stamp is not after the
+  /// previous one's is dropped with a warning naming its stamp; features with a non-finite
+  /// pixel or velocity, outside the image, repeated ids or not undistortable are dropped (one
+  /// warning a frame). An empty frame (darkness) is accepted and requests nothing.
+  void consume(const MeasurementData& measurement) override;
+  Timestamp readyUntil() const override;
+  void emit(WindowBatch& batch) override;
+  void onMarginalize(MarginalizationBatch& batch) override;
+  std::vector<ReportValue> report() const override;
+
+  const CameraOptions& options() const { return options_; }
+  /// Feature blocks (triangulated tracks) in the window.
+  std::size_t featureCount() const;
+
+ private:
+  // One feature of a frame, undistorted.
+  struct FrameFeature {
+    std::uint64_t id = 0;
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d sqrt_information = Eigen::Matrix2d::Identity();
+  };
+  struct PendingFrame {
+    Timestamp stamp = 0;
+    double dt0_s = 0.0;  // the offset estimate when it was queued: its keyframe is asked there
+    std::vector<FrameFeature> features;
+  };
+  // A camera keyframe of the window.
+  struct CameraKeyframe {
+    Timestamp stamp = 0;  // the keyframe's, IMU clock
+    double dt0_s = 0.0;
+  };
+  // One observation of a track on a camera keyframe.
+  struct TrackObservation {
+    ReprojectionFactor::Observation observation;
+    Eigen::Matrix2d sqrt_information = Eigen::Matrix2d::Identity();
+    Timestamp stamp = 0;
+    bool offered = false;       // a factor was made for it (or it is the anchor)
+    std::optional<FactorId> factor;
+  };
+  struct Track {
+    std::map<KeyframeId, TrackObservation> observations;
+    bool has_block = false;
+    KeyframeId anchor = kNoKeyframe;
+    KeyframeId last_keyframe = kNoKeyframe;
+  };
+
+  void warn(const std::string& message) const;
+  void processPending();
+  void registerFrame(KeyframeId kf, Timestamp kf_stamp, const PendingFrame& frame, double dt_requested);
+  void tryTriangulate(std::uint64_t id, Track& track, WindowBatch& batch);
+  void addFactor(std::uint64_t id, Track& track, KeyframeId j, WindowBatch& batch);
+  bool reanchor(std::uint64_t id, Track& track, MarginalizationBatch& batch);
+  ReprojectionFactor::Calibration calibrationFor(KeyframeId i, KeyframeId j) const;
+  Pose currentTbc() const;
+  double currentDt() const;
+  double dtOf(KeyframeId kf) const;
+  std::optional<Pose> poseOf(KeyframeId kf) const;
+  std::string featureBlock(std::uint64_t id) const;
+
+  CameraOptions options_;
+  std::string name_ = "camera";
+  const Logger* log_ = nullptr;
+  SensorContext context_;
+  std::deque<PendingFrame> pending_;
+  std::map<KeyframeId, CameraKeyframe> keyframes_;
+  std::map<std::uint64_t, Track> tracks_;
+  std::set<std::uint64_t> retired_;
+  std::vector<std::shared_ptr<const Factor>> waiting_factors_;  // offset priors, to the next emit
+  KeyframeId newest_keyframe_ = kNoKeyframe;
+  std::optional<Timestamp> last_stamp_;
+  long frames_with_features_ = 0;
+  bool priors_emitted_ = false;
+  double last_dt_s_ = 0.0;  // the offset of the last camera keyframe that left
+};
+
+}  // namespace vilog::camera
