@@ -3,9 +3,9 @@
 # the sim plugin from street00_speed_10hz.txt beside this file). Sensor suite of the i2Nav-Robot:
 # ADIS16465 IMU (front-right-down body), left camera, AT128-mounted LiDAR pose, GNSS antenna.
 # This file is the suite: the topology files beside it (urban_ig.yaml, urban_i.yaml,
-# urban_li.yaml, urban_lig.yaml) run it. With all four sensors it is the simulator's full data
-# set; the camera plugin is a later issue, so `vilog run` on this file itself says that no plugin
-# named 'camera' is found (exit 2).
+# urban_li.yaml, urban_lig.yaml, urban_vi.yaml, urban_vig.yaml) run it. With all four sensors it
+# is the simulator's full data set (and `vilog run` on it the LVIG topology; the camera does not
+# use the LiDAR's depth yet).
 #   vilog sim configs/sim/urban.yaml --out out/urban_data --set source.duration_s=60 --set source.seed=7
 #   vilog run configs/sim/urban_ig.yaml --set source.duration_s=60 --set source.seed=7
 source:

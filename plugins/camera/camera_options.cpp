@@ -92,8 +92,8 @@ ParamSchema cameraParameters() {
           .unit("s"),
       ParamSpec::real("dt_random_walk_sigma",
                       "random walk of the per-keyframe offsets: sigma of their difference over "
-                      "one second")
-          .withDefault("0.001")
+                      "one second (the choice measured in docs/benchmarks.md)")
+          .withDefault("0.0003")
           .greaterThan(0.0)
           .range(0.0, 1.0)
           .unit("s/sqrt(s)"),
@@ -122,8 +122,9 @@ ParamSchema cameraParameters() {
           .range(0.0, 100000.0)
           .unit("m"),
       ParamSpec::real("min_parallax_deg",
-                      "a feature is triangulated once its rays span at least this angle")
-          .withDefault("1.0")
+                      "a feature is triangulated once its rays span at least this angle (the "
+                      "inverse depth keeps a far feature's bearing useful)")
+          .withDefault("0.1")
           .range(0.0, 90.0)
           .unit("deg"),
   };

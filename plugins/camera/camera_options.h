@@ -28,13 +28,13 @@ struct CameraOptions {
   bool estimate_dt = false;
   OffsetEstimation dt_mode = OffsetEstimation::kPerKeyframe;
   double dt_sigma_s = 0.02;             // prior of the first (or the shared) offset
-  double dt_random_walk_sigma = 1e-3;   // s/√s, between consecutive per-keyframe offsets
+  double dt_random_walk_sigma = 3e-4;   // s/√s, between consecutive per-keyframe offsets
   double pixel_sigma_px = 1.0;
   int keyframe_every = 2;               // every k-th frame with features becomes a keyframe
   double keyframe_tolerance_s = 0.002;
   double min_depth_m = 0.5;
   double max_depth_m = 100.0;
-  double min_parallax_deg = 1.0;        // to triangulate a feature
+  double min_parallax_deg = 0.1;        // to triangulate a feature
 };
 
 /// The declared parameters (Plugin::parameters()).

@@ -44,6 +44,12 @@ vilog_add_test(test_lidar_only SOURCES lidar_only_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
                  vilog_plugin_chi2)
 
+# The VI topology (camera and IMU) on urban 120 s: drift within issue 12's required 1 % of the
+# distance, the camera active while driving, its offset found. Not instrumented (not `unit`).
+vilog_add_test(test_visual_inertial SOURCES visual_inertial_test.cpp LABELS end_to_end)
+add_dependencies(test_visual_inertial vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
+
 # Every usage line the configs show in their comments runs as written (shortened to 20 s).
 add_test(NAME end_to_end.config_usage_lines
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_usage_lines.sh $<TARGET_FILE:vilog>
