@@ -1,7 +1,7 @@
 # Simulated micro air vehicle in a courtyard (~150 s, like NTU VIRAL eee_03): take-off, a
 # figure-eight with climbs and descents, fast yaw turns, landing. Same sensor suite as urban.
 # This file is the suite: mav_ig.yaml, mav_i.yaml, mav_li.yaml and mav_vi.yaml run it (`vilog
-# run` on this file itself: LVIG).
+# run` on this file itself: not a working topology yet, as urban.yaml says).
 #   vilog sim configs/sim/mav.yaml --out out/mav_data --set source.seed=7
 #   vilog run configs/sim/mav_ig.yaml --set source.seed=7
 # `mav: {attitude_sweep_deg: 20}` adds ±20 deg roll and pitch sweeps in flight (every extrinsic

@@ -4,8 +4,9 @@
 # ADIS16465 IMU (front-right-down body), left camera, AT128-mounted LiDAR pose, GNSS antenna.
 # This file is the suite: the topology files beside it (urban_ig.yaml, urban_i.yaml,
 # urban_li.yaml, urban_lig.yaml, urban_vi.yaml, urban_vig.yaml) run it. With all four sensors it
-# is the simulator's full data set (and `vilog run` on it the LVIG topology; the camera does not
-# use the LiDAR's depth yet).
+# is the simulator's full data set; `vilog run` on this file itself is not a working topology
+# yet: with the LiDAR's default keyframe_every 1 no window is solved before the data end (its
+# sweep waiting for the IMU always holds the newest keyframe back; docs/benchmarks.md).
 #   vilog sim configs/sim/urban.yaml --out out/urban_data --set source.duration_s=60 --set source.seed=7
 #   vilog run configs/sim/urban_ig.yaml --set source.duration_s=60 --set source.seed=7
 source:

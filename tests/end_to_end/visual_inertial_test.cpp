@@ -58,6 +58,11 @@ TEST_F(VisualInertialRun, DriftWithinOnePercentCameraActiveWhileDrivingOffsetFou
   std::cout << "[ visual inertial ] drift " << drift << " m over " << distance << " m at " << at_s
             << " s (" << 100.0 * drift / distance << " %)\n";
   ASSERT_GT(distance, 50.0);  // the run drives
+  // A feature is re-anchored or marginalised when its anchor leaves, never both (the kernel
+  // would refuse the re-anchoring and say so).
+  EXPECT_EQ(run_log_.find("both re-anchored and marginalised"), std::string::npos);
+  EXPECT_EQ(run_log_.find("re-anchored '"), std::string::npos) << "every re-anchoring accepted";
+  EXPECT_EQ(run_log_.find("for marginalisation: ignored"), std::string::npos);
   EXPECT_LT(drift, 0.01 * distance);
 
   // The camera is active in every window once the vehicle drives.
