@@ -19,11 +19,13 @@ namespace {
 using testing::ScratchDir;
 
 // Four sensors over the end of the static start and the first metres of motion; a small
-// LiDAR so that the test stays quick.
+// LiDAR so that the test stays quick. The camera and the LiDAR get the calibration their
+// plugins require.
 constexpr const char* kSensors =
     "sensors:\n"
     "  imu0: {plugin: imu}\n"
-    "  cam0: {plugin: camera}\n"
+    "  cam0: {plugin: camera, intrinsics: {fx: 1064.895, fy: 1065.2546, cx: 801.4049, cy: 624.6878,"
+    " width: 1600, height: 1200}, T_b_c: {p: [0.09, -0.2, -0.054], q: [0.5, 0.5, 0.5, 0.5]}}\n"
     "  lidar0: {plugin: lidar, T_b_l: {p: [0.042, -0.018, -0.063]}}\n"
     "  gnss0: {plugin: gnss}\n";
 
@@ -72,8 +74,8 @@ TEST(DatasetExport, FolderReadsBackExactlyWhatTheSimulatorYields) {
 TEST(DatasetExport, StampShiftsAreNotWrittenIntoTheDataSet) {
   ScratchDir dir("export_shift");
   std::string shifted = simConfig();
-  shifted.replace(shifted.find("cam0: {plugin: camera}"), 22,
-                  "cam0: {plugin: camera, stamp_shift_s: -0.012}");
+  shifted.replace(shifted.find("cam0: {plugin: camera,"), 22,
+                  "cam0: {plugin: camera, stamp_shift_s: -0.012,");
   shifted.replace(shifted.find("gnss0: {plugin: gnss}"), 21,
                   "gnss0: {plugin: gnss, stamp_shift_s: 0.3}");
   const std::string data = (dir.path() / "data").string();
