@@ -39,7 +39,8 @@ T required(const YAML::Node& params, const std::string& key, const std::string& 
 
 ParamSchema cameraParameters() {
   return {
-      ParamSpec::real("rate_hz", "nominal frame rate (informational)")
+      ParamSpec::real("rate_hz", "nominal frame rate (with keyframe_every: how long the camera may go "
+                                 "without a factor and stay active)")
           .withDefault("10.0")
           .greaterThan(0.0)
           .range(0.0, 1000.0)

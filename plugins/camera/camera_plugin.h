@@ -68,6 +68,12 @@ class CameraPlugin final : public SensorPlugin {
   /// warning a frame). An empty frame (darkness) is accepted and requests nothing.
   void consume(const MeasurementData& measurement) override;
   Timestamp readyUntil() const override;
+  /// 1.5 × the camera keyframes' spacing (keyframe_every / rate_hz), not the frames': only
+  /// every keyframe_every-th frame carries factors, and a keyframe of another sensor between two
+  /// camera keyframes must not make the camera look inactive.
+  Timestamp expectedGap() const override {
+    return fromSeconds(1.5 * options_.keyframe_every / options_.rate_hz);
+  }
   void emit(WindowBatch& batch) override;
   void onMarginalize(MarginalizationBatch& batch) override;
   std::vector<ReportValue> report() const override;
