@@ -128,18 +128,19 @@ TEST(VilogProgram, SimOnATypoUnderSensorsExits2NamingTheKey) {
 
 // A sensor whose estimator plugin is not built (the camera today) is still simulated; its node
 // cannot be checked, and a warning says so.
-TEST(VilogProgram, SimWarnsThatANodeWithoutABuiltPluginIsNotValidated) {
-  ScratchDir dir("cli_sim_unbuilt");
+// Every sensor node is validated against its plugin's schema before `vilog sim` writes anything
+// (the camera's too, now that it is built): an unknown key exits 2 naming the file, line and key.
+TEST(VilogProgram, SimValidatesTheCameraNodeAgainstItsPlugin) {
+  ScratchDir dir("cli_sim_camera_node");
   const std::string config = dir.write(
       "sim.yaml",
       "source: {plugin: sim, duration_s: 2}\nsensors:\n  imu0: {plugin: imu}\n"
       "  cam0: {plugin: camera, whatever_the_camera_plugin_will_take: 1}\n");
   const Result r = runVilog("sim " + config + " --out " + (dir.path() / "d").string());
-  if (r.output.find("sensors.cam0: no plugin 'camera' is built") == std::string::npos) {
-    GTEST_SKIP() << "a camera plugin is built: its node is validated now\n" << r.output;
-  }
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(std::filesystem::exists(dir.path() / "d" / "cam0.features.bin")) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("sim.yaml:4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sensors.cam0.whatever_the_camera_plugin_will_take"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "d" / "cam0.features.bin")) << r.output;
 }
 
 TEST(VilogProgram, BadCommandLineExits2) {
