@@ -1,38 +1,18 @@
 #include "camera_options.h"
 
 #include "vilog/errors.h"
+#include "vilog/param_read.h"
 #include "vilog/pose_parameter.h"
 
 namespace vilog::camera {
 namespace {
 
-std::string joinKey(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-
-// `params[key]` by const access (yaml-cpp 0.7's non-const operator[] inserts keys).
-YAML::Node child(const YAML::Node& params, const std::string& key) {
-  if (!params || !params.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node& c = params;
-  return c[key];
-}
-
-template <class T>
-T read(const YAML::Node& params, const std::string& key, T fallback, const std::string& prefix) {
-  const YAML::Node node = child(params, key);
-  if (!node || node.IsNull()) return fallback;
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(joinKey(prefix, key), "a value of the declared type");
-  }
-}
 
 template <class T>
 T required(const YAML::Node& params, const std::string& key, const std::string& prefix) {
-  const YAML::Node node = child(params, key);
-  if (!node || node.IsNull()) throw ConfigError(joinKey(prefix, key), "a value (required)");
-  return read<T>(params, key, T{}, prefix);
+  const YAML::Node node = paramChild(params, key);
+  if (!node || node.IsNull()) throw ConfigError(joinParamKey(prefix, key), "a value (required)");
+  return readParam<T>(params, key, T{}, prefix);
 }
 
 }  // namespace
@@ -140,9 +120,9 @@ std::string cameraExampleParameters() {
 
 CameraOptions readCameraOptions(const YAML::Node& params, const std::string& prefix) {
   CameraOptions o;
-  o.rate_hz = read(params, "rate_hz", o.rate_hz, prefix);
-  const YAML::Node K = child(params, "intrinsics");
-  const std::string k_prefix = joinKey(prefix, "intrinsics");
+  o.rate_hz = readParam(params, "rate_hz", o.rate_hz, prefix);
+  const YAML::Node K = paramChild(params, "intrinsics");
+  const std::string k_prefix = joinParamKey(prefix, "intrinsics");
   if (!K || !K.IsMap()) throw ConfigError(k_prefix, "the camera intrinsics (a map)");
   o.intrinsics.fx = required<double>(K, "fx", k_prefix);
   o.intrinsics.fy = required<double>(K, "fy", k_prefix);
@@ -151,41 +131,41 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
   o.intrinsics.width = required<int>(K, "width", k_prefix);
   o.intrinsics.height = required<int>(K, "height", k_prefix);
   const std::vector<double> d =
-      read(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0, 0.0}, k_prefix);
-  if (d.size() != 5) throw ConfigError(joinKey(k_prefix, "distortion"), "5 numbers: k1 k2 p1 p2 k3");
+      readParam(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0, 0.0}, k_prefix);
+  if (d.size() != 5) throw ConfigError(joinParamKey(k_prefix, "distortion"), "5 numbers: k1 k2 p1 p2 k3");
   o.intrinsics.k1 = d[0];
   o.intrinsics.k2 = d[1];
   o.intrinsics.p1 = d[2];
   o.intrinsics.p2 = d[3];
   o.intrinsics.k3 = d[4];
-  const YAML::Node T = child(params, "T_b_c");
-  if (!T || T.IsNull()) throw ConfigError(joinKey(prefix, "T_b_c"), "the camera extrinsic T_b_c");
-  o.T_b_c = readPoseParameter(T, joinKey(prefix, "T_b_c"));
-  o.estimate_extrinsic = read(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
-  o.extrinsic_sigma_m = read(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
-  o.extrinsic_sigma_deg = read(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
-  const YAML::Node dt = child(params, "dt");
-  o.dt_init_s = read(dt, "init_s", o.dt_init_s, joinKey(prefix, "dt"));
-  o.estimate_dt = read(dt, "estimate", o.estimate_dt, joinKey(prefix, "dt"));
-  const std::string mode = read(params, "dt_mode", std::string("per_keyframe"), prefix);
+  const YAML::Node T = paramChild(params, "T_b_c");
+  if (!T || T.IsNull()) throw ConfigError(joinParamKey(prefix, "T_b_c"), "the camera extrinsic T_b_c");
+  o.T_b_c = readPoseParameter(T, joinParamKey(prefix, "T_b_c"));
+  o.estimate_extrinsic = readParam(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
+  o.extrinsic_sigma_m = readParam(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
+  o.extrinsic_sigma_deg = readParam(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
+  const YAML::Node dt = paramChild(params, "dt");
+  o.dt_init_s = readParam(dt, "init_s", o.dt_init_s, joinParamKey(prefix, "dt"));
+  o.estimate_dt = readParam(dt, "estimate", o.estimate_dt, joinParamKey(prefix, "dt"));
+  const std::string mode = readParam(params, "dt_mode", std::string("per_keyframe"), prefix);
   if (mode == "per_keyframe") {
     o.dt_mode = OffsetEstimation::kPerKeyframe;
   } else if (mode == "shared") {
     o.dt_mode = OffsetEstimation::kShared;
   } else {
-    throw ConfigError(joinKey(prefix, "dt_mode"), "per_keyframe or shared");
+    throw ConfigError(joinParamKey(prefix, "dt_mode"), "per_keyframe or shared");
   }
-  o.dt_sigma_s = read(params, "dt_sigma_s", o.dt_sigma_s, prefix);
-  o.dt_random_walk_sigma = read(params, "dt_random_walk_sigma", o.dt_random_walk_sigma, prefix);
-  o.pixel_sigma_px = read(params, "pixel_sigma_px", o.pixel_sigma_px, prefix);
-  o.keyframe_every = read(params, "keyframe_every", o.keyframe_every, prefix);
-  o.keyframe_tolerance_s = read(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
-  o.min_depth_m = read(params, "min_depth_m", o.min_depth_m, prefix);
-  o.max_depth_m = read(params, "max_depth_m", o.max_depth_m, prefix);
+  o.dt_sigma_s = readParam(params, "dt_sigma_s", o.dt_sigma_s, prefix);
+  o.dt_random_walk_sigma = readParam(params, "dt_random_walk_sigma", o.dt_random_walk_sigma, prefix);
+  o.pixel_sigma_px = readParam(params, "pixel_sigma_px", o.pixel_sigma_px, prefix);
+  o.keyframe_every = readParam(params, "keyframe_every", o.keyframe_every, prefix);
+  o.keyframe_tolerance_s = readParam(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
+  o.min_depth_m = readParam(params, "min_depth_m", o.min_depth_m, prefix);
+  o.max_depth_m = readParam(params, "max_depth_m", o.max_depth_m, prefix);
   if (!(o.min_depth_m < o.max_depth_m)) {
-    throw ConfigError(joinKey(prefix, "max_depth_m"), "more than min_depth_m");
+    throw ConfigError(joinParamKey(prefix, "max_depth_m"), "more than min_depth_m");
   }
-  o.min_parallax_deg = read(params, "min_parallax_deg", o.min_parallax_deg, prefix);
+  o.min_parallax_deg = readParam(params, "min_parallax_deg", o.min_parallax_deg, prefix);
   return o;
 }
 

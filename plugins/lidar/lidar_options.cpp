@@ -1,34 +1,10 @@
 #include "lidar_options.h"
 
 #include "vilog/errors.h"
+#include "vilog/param_read.h"
 #include "vilog/pose_parameter.h"
 
 namespace vilog::lidar {
-namespace {
-
-std::string joinKey(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-
-// `params[key]` by const access (yaml-cpp 0.7's non-const operator[] inserts keys).
-YAML::Node child(const YAML::Node& params, const std::string& key) {
-  if (!params || !params.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node& c = params;
-  return c[key];
-}
-
-template <class T>
-T read(const YAML::Node& params, const std::string& key, T fallback, const std::string& prefix) {
-  const YAML::Node node = child(params, key);
-  if (!node || node.IsNull()) return fallback;
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(joinKey(prefix, key), "a value of the declared type");
-  }
-}
-
-}  // namespace
 
 ParamSchema lidarParameters() {
   return {
@@ -222,55 +198,55 @@ std::string lidarExampleParameters() {
 
 LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefix) {
   LidarOptions o;
-  o.rate_hz = read(params, "rate_hz", o.rate_hz, prefix);
-  const YAML::Node T = child(params, "T_b_l");
-  if (!T || T.IsNull()) throw ConfigError(joinKey(prefix, "T_b_l"), "the LiDAR extrinsic T_b_l");
-  o.T_b_l = readPoseParameter(T, joinKey(prefix, "T_b_l"));
-  o.estimate_extrinsic = read(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
-  o.extrinsic_sigma_m = read(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
-  o.extrinsic_sigma_deg = read(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
-  const YAML::Node dt = child(params, "dt");
-  o.dt_init_s = read(dt, "init_s", o.dt_init_s, joinKey(prefix, "dt"));
-  o.estimate_dt = read(dt, "estimate", o.estimate_dt, joinKey(prefix, "dt"));
-  o.dt_sigma_s = read(params, "dt_sigma_s", o.dt_sigma_s, prefix);
-  o.keyframe_every = read(params, "keyframe_every", o.keyframe_every, prefix);
-  o.keyframe_tolerance_s = read(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
-  o.min_range_m = read(params, "min_range_m", o.min_range_m, prefix);
-  o.max_range_m = read(params, "max_range_m", o.max_range_m, prefix);
+  o.rate_hz = readParam(params, "rate_hz", o.rate_hz, prefix);
+  const YAML::Node T = paramChild(params, "T_b_l");
+  if (!T || T.IsNull()) throw ConfigError(joinParamKey(prefix, "T_b_l"), "the LiDAR extrinsic T_b_l");
+  o.T_b_l = readPoseParameter(T, joinParamKey(prefix, "T_b_l"));
+  o.estimate_extrinsic = readParam(params, "estimate_extrinsic", o.estimate_extrinsic, prefix);
+  o.extrinsic_sigma_m = readParam(params, "extrinsic_sigma_m", o.extrinsic_sigma_m, prefix);
+  o.extrinsic_sigma_deg = readParam(params, "extrinsic_sigma_deg", o.extrinsic_sigma_deg, prefix);
+  const YAML::Node dt = paramChild(params, "dt");
+  o.dt_init_s = readParam(dt, "init_s", o.dt_init_s, joinParamKey(prefix, "dt"));
+  o.estimate_dt = readParam(dt, "estimate", o.estimate_dt, joinParamKey(prefix, "dt"));
+  o.dt_sigma_s = readParam(params, "dt_sigma_s", o.dt_sigma_s, prefix);
+  o.keyframe_every = readParam(params, "keyframe_every", o.keyframe_every, prefix);
+  o.keyframe_tolerance_s = readParam(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
+  o.min_range_m = readParam(params, "min_range_m", o.min_range_m, prefix);
+  o.max_range_m = readParam(params, "max_range_m", o.max_range_m, prefix);
   if (!(o.min_range_m < o.max_range_m)) {
-    throw ConfigError(joinKey(prefix, "max_range_m"), "more than min_range_m");
+    throw ConfigError(joinParamKey(prefix, "max_range_m"), "more than min_range_m");
   }
-  o.voxel_m = read(params, "voxel_m", o.voxel_m, prefix);
-  o.plane_voxel_m = read(params, "plane_voxel_m", o.plane_voxel_m, prefix);
-  o.plane_neighbours = read(params, "plane_neighbours", o.plane_neighbours, prefix);
-  o.plane_search_m = read(params, "plane_search_m", o.plane_search_m, prefix);
-  o.plane_max_distance_m = read(params, "plane_max_distance_m", o.plane_max_distance_m, prefix);
-  o.plane_min_planarity = read(params, "plane_min_planarity", o.plane_min_planarity, prefix);
-  o.flat_patch_neighbours = read(params, "flat_patch_neighbours", o.flat_patch_neighbours, prefix);
+  o.voxel_m = readParam(params, "voxel_m", o.voxel_m, prefix);
+  o.plane_voxel_m = readParam(params, "plane_voxel_m", o.plane_voxel_m, prefix);
+  o.plane_neighbours = readParam(params, "plane_neighbours", o.plane_neighbours, prefix);
+  o.plane_search_m = readParam(params, "plane_search_m", o.plane_search_m, prefix);
+  o.plane_max_distance_m = readParam(params, "plane_max_distance_m", o.plane_max_distance_m, prefix);
+  o.plane_min_planarity = readParam(params, "plane_min_planarity", o.plane_min_planarity, prefix);
+  o.flat_patch_neighbours = readParam(params, "flat_patch_neighbours", o.flat_patch_neighbours, prefix);
   if (o.flat_patch_neighbours > 0 && o.flat_patch_neighbours < 3) {
-    throw ConfigError(joinKey(prefix, "flat_patch_neighbours"), "0 (no check) or at least 3 (a plane)");
+    throw ConfigError(joinParamKey(prefix, "flat_patch_neighbours"), "0 (no check) or at least 3 (a plane)");
   }
-  o.max_points_per_pair = read(params, "max_points_per_pair", o.max_points_per_pair, prefix);
-  o.point_sigma_m = read(params, "point_sigma_m", o.point_sigma_m, prefix);
-  o.pairs_back = read(params, "pairs_back", o.pairs_back, prefix);
+  o.max_points_per_pair = readParam(params, "max_points_per_pair", o.max_points_per_pair, prefix);
+  o.point_sigma_m = readParam(params, "point_sigma_m", o.point_sigma_m, prefix);
+  o.pairs_back = readParam(params, "pairs_back", o.pairs_back, prefix);
   o.degenerate_min_eigenvalue =
-      read(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
-  o.degenerate_length_m = read(params, "degenerate_length_m", o.degenerate_length_m, prefix);
-  const YAML::Node depth = child(params, "depth");
-  const std::string depth_prefix = joinKey(prefix, "depth");
-  o.offer_depth = read(depth, "offer", o.offer_depth, depth_prefix);
+      readParam(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
+  o.degenerate_length_m = readParam(params, "degenerate_length_m", o.degenerate_length_m, prefix);
+  const YAML::Node depth = paramChild(params, "depth");
+  const std::string depth_prefix = joinParamKey(prefix, "depth");
+  o.offer_depth = readParam(depth, "offer", o.offer_depth, depth_prefix);
   RayDepthOptions& d = o.depth;
-  d.radius_m = read(depth, "radius_m", d.radius_m, depth_prefix);
-  d.radius_per_m = read(depth, "radius_per_m", d.radius_per_m, depth_prefix);
-  d.min_support = read(depth, "min_support", d.min_support, depth_prefix);
-  d.gap_m = read(depth, "gap_m", d.gap_m, depth_prefix);
-  d.gap_per_m = read(depth, "gap_per_m", d.gap_per_m, depth_prefix);
-  d.min_rings = read(depth, "min_rings", d.min_rings, depth_prefix);
-  d.max_sigma_m = read(depth, "max_sigma_m", d.max_sigma_m, depth_prefix);
-  d.max_eigen_ratio = read(depth, "max_eigen_ratio", d.max_eigen_ratio, depth_prefix);
-  d.max_incidence_deg = read(depth, "max_incidence_deg", d.max_incidence_deg, depth_prefix);
-  d.extrinsic_sigma_m = read(depth, "extrinsic_sigma_m", d.extrinsic_sigma_m, depth_prefix);
-  d.extrinsic_sigma_deg = read(depth, "extrinsic_sigma_deg", d.extrinsic_sigma_deg, depth_prefix);
+  d.radius_m = readParam(depth, "radius_m", d.radius_m, depth_prefix);
+  d.radius_per_m = readParam(depth, "radius_per_m", d.radius_per_m, depth_prefix);
+  d.min_support = readParam(depth, "min_support", d.min_support, depth_prefix);
+  d.gap_m = readParam(depth, "gap_m", d.gap_m, depth_prefix);
+  d.gap_per_m = readParam(depth, "gap_per_m", d.gap_per_m, depth_prefix);
+  d.min_rings = readParam(depth, "min_rings", d.min_rings, depth_prefix);
+  d.max_sigma_m = readParam(depth, "max_sigma_m", d.max_sigma_m, depth_prefix);
+  d.max_eigen_ratio = readParam(depth, "max_eigen_ratio", d.max_eigen_ratio, depth_prefix);
+  d.max_incidence_deg = readParam(depth, "max_incidence_deg", d.max_incidence_deg, depth_prefix);
+  d.extrinsic_sigma_m = readParam(depth, "extrinsic_sigma_m", d.extrinsic_sigma_m, depth_prefix);
+  d.extrinsic_sigma_deg = readParam(depth, "extrinsic_sigma_deg", d.extrinsic_sigma_deg, depth_prefix);
   return o;
 }
 

@@ -22,63 +22,37 @@ using namespace vilog::e2e;  // NOLINT: test-local helpers
 class LidarOnlyRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = fs::temp_directory_path() / ("vilog_lidar_only_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-    const std::string config = std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_li.yaml";
-    const std::string sets = " --set source.duration_s=120";
-    run_status_ = runVilog("run " + config + sets + " --out " + (root_ / "run").string(), &run_log_);
-    sim_status_ = runVilog("sim " + config + sets + " --out " + (root_ / "data").string(), &sim_log_);
+    run_ = runAndSimulate("vilog_lidar_only", std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_li.yaml",
+                          "--set source.duration_s=120");
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
-
-  static fs::path root_;
-  static std::string run_log_, sim_log_;
-  static int run_status_, sim_status_;
+  static void TearDownTestSuite() { fs::remove_all(run_.root); }
+  static RunAndTruth run_;
 };
 
-fs::path LidarOnlyRun::root_;
-std::string LidarOnlyRun::run_log_, LidarOnlyRun::sim_log_;
-int LidarOnlyRun::run_status_ = -1, LidarOnlyRun::sim_status_ = -1;
+RunAndTruth LidarOnlyRun::run_;
 
 // One test (gtest_discover_tests runs each test in a process of its own: two would simulate and
 // run twice).
 TEST_F(LidarOnlyRun, DriftWithinOnePercentAndLidarActiveWhileDriving) {
-  ASSERT_EQ(run_status_, 0) << run_log_;
-  ASSERT_EQ(sim_status_, 0) << sim_log_;
-  const std::vector<TumPose> est = readTum(root_ / "run" / "trajectory.tum");
-  const std::vector<TumPose> truth = readTum(root_ / "data" / "groundtruth.tum");
-  ASSERT_FALSE(est.empty());
-  for (const TumPose& p : est) ASSERT_TRUE(p.p_w_b.allFinite()) << p.stamp_ns;
-  double at_s = 0.0;
-  const double drift = anchoredDriftAt(est, truth, 120.0, &at_s);
-  const double distance =
-      pathLength(truth, est.front().stamp_ns, truth.front().stamp_ns + std::int64_t(at_s * 1e9));
-  std::cout << "[ lidar only ] drift " << drift << " m over " << distance << " m at " << at_s
-            << " s (" << 100.0 * drift / distance << " %)\n";
+  ASSERT_EQ(run_.run_status, 0) << run_.run_log;
+  ASSERT_EQ(run_.sim_status, 0) << run_.sim_log;
+  const DriftOfRun d = driftOfRun(run_, 120.0);
+  ASSERT_GT(d.poses, 0u);
+  ASSERT_TRUE(d.finite) << "a written position is not finite";
+  const double drift = d.drift_m, distance = d.distance_m;
+  std::cout << "[ lidar only ] drift " << drift << " m over " << distance << " m at " << d.at_s << " s ("
+            << 100.0 * drift / distance << " %)\n";
   ASSERT_GT(distance, 50.0);  // the run drives
   EXPECT_LT(drift, 0.01 * distance);
 
   // The LiDAR is active in every window once the vehicle drives.
-  const std::vector<std::string> rows = readLines(root_ / "run" / "topology.csv");
-  ASSERT_GT(rows.size(), 2u);
-  const std::vector<std::string> header = splitCsv(rows.front());
-  const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
-  const std::size_t topology = column("topology");
-  const std::size_t stamp = column("newest_stamp");
-  const std::size_t degenerate = column("degenerate");
-  ASSERT_LT(degenerate, header.size());
-  const std::int64_t t0 = secondsTextToNs(splitCsv(rows[1])[stamp]);
-  int driving = 0, li = 0, flagged = 0;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    const std::vector<std::string> row = splitCsv(rows[r]);
-    if (nsToSeconds(secondsTextToNs(row[stamp]) - t0) < 35.0) continue;  // the static start
-    ++driving;
-    li += row[topology] == "LI";
-    flagged += degenerate < row.size() && !row[degenerate].empty();
+  const auto rows = topologyRowsAfter(run_.root / "run" / "topology.csv", 35.0);  // after the static start
+  int li = 0, flagged = 0;
+  for (const auto& row : rows) {
+    li += columnOf(row, "topology") == "LI";
+    flagged += !columnOf(row, "degenerate").empty();
   }
+  const int driving = static_cast<int>(rows.size());
   ASSERT_GT(driving, 100);
   EXPECT_EQ(li, driving);
   // Issue 11 wants no degenerate frame outside the (opt-in) corridor; this run has some at its

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -155,6 +156,69 @@ inline double pathLength(const std::vector<TumPose>& truth, std::int64_t from_ns
     previous = &g;
   }
   return length;
+}
+
+// `vilog run` and `vilog sim` of one config with the same `--set`s into <tmp>/<name>_<pid>/run
+// and /data: the estimate and the truth it is scored against.
+struct RunAndTruth {
+  fs::path root;
+  std::string run_log, sim_log;
+  int run_status = -1, sim_status = -1;
+};
+inline RunAndTruth runAndSimulate(const std::string& name, const std::string& config, const std::string& sets) {
+  RunAndTruth r;
+  r.root = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(r.root);
+  fs::create_directories(r.root);
+  r.run_status = runVilog("run " + config + " " + sets + " --out " + (r.root / "run").string(), &r.run_log);
+  r.sim_status = runVilog("sim " + config + " " + sets + " --out " + (r.root / "data").string(), &r.sim_log);
+  return r;
+}
+
+// The run's drift at t_s (anchoredDriftAt) and the true path length to there; `finite` says
+// whether every written position is finite (an estimate with NaN has no drift to speak of).
+struct DriftOfRun {
+  bool finite = false;
+  std::size_t poses = 0;
+  double drift_m = std::nan(""), distance_m = 0.0, at_s = 0.0;
+};
+inline DriftOfRun driftOfRun(const RunAndTruth& run, double t_s) {
+  DriftOfRun d;
+  const std::vector<TumPose> est = readTum(run.root / "run" / "trajectory.tum");
+  const std::vector<TumPose> truth = readTum(run.root / "data" / "groundtruth.tum");
+  d.poses = est.size();
+  d.finite = !est.empty() && std::all_of(est.begin(), est.end(), [](const TumPose& p) { return p.p_w_b.allFinite(); });
+  if (!d.finite || truth.empty()) return d;
+  d.drift_m = anchoredDriftAt(est, truth, t_s, &d.at_s);
+  d.distance_m = pathLength(truth, est.front().stamp_ns, truth.front().stamp_ns + static_cast<std::int64_t>(d.at_s * 1e9));
+  return d;
+}
+
+// The rows of a topology.csv whose newest keyframe is at least `after_s` after the first row's
+// (the static start excluded), as maps of column name to text.
+inline std::vector<std::vector<std::pair<std::string, std::string>>> topologyRowsAfter(const fs::path& csv,
+                                                                                       double after_s) {
+  std::vector<std::vector<std::pair<std::string, std::string>>> out;
+  const std::vector<std::string> rows = readLines(csv);
+  if (rows.size() < 2) return out;
+  const std::vector<std::string> header = splitCsv(rows.front());
+  const auto stamp = static_cast<std::size_t>(std::find(header.begin(), header.end(), "newest_stamp") - header.begin());
+  if (stamp >= header.size()) return out;
+  const std::int64_t t0 = secondsTextToNs(splitCsv(rows[1])[stamp]);
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::vector<std::string> row = splitCsv(rows[r]);
+    if (row.size() <= stamp || nsToSeconds(secondsTextToNs(row[stamp]) - t0) < after_s) continue;
+    std::vector<std::pair<std::string, std::string>> named;
+    for (std::size_t c = 0; c < header.size(); ++c) named.emplace_back(header[c], c < row.size() ? row[c] : "");
+    out.push_back(std::move(named));
+  }
+  return out;
+}
+inline std::string columnOf(const std::vector<std::pair<std::string, std::string>>& row, const std::string& name) {
+  for (const auto& [key, value] : row) {
+    if (key == name) return value;
+  }
+  return "";
 }
 
 // Position error of one estimated pose against the truth (no alignment: the estimate is in the
