@@ -85,12 +85,12 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   association_.fit.max_neighbour_distance_m = options_.plane_search_m;
   association_.fit.max_point_distance_m = options_.plane_max_distance_m;
   association_.fit.min_planarity = options_.plane_min_planarity;
+  association_.max_pairs = options_.max_points_per_pair;
+  association_.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
   flat_patch_ = FlatPatchOptions{};
   flat_patch_.neighbours = options_.flat_patch_neighbours;
   flat_patch_.max_neighbour_distance_m = options_.plane_search_m;
   flat_patch_.max_distance_m = options_.plane_max_distance_m;
-  association_.max_pairs = options_.max_points_per_pair;
-  association_.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
   pending_.clear();
   frames_.clear();
   last_stamp_.reset();
@@ -367,13 +367,15 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
   if (added > 0 && options_.degenerate_min_eigenvalue > 0.0) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(information);
     const double smallest = es.eigenvalues()(0);
-    {
-      const Eigen::Matrix<double, 6, 1> v = es.eigenvectors().col(0);
-      std::ostringstream text;
-      text << "keyframe " << frame_i.keyframe << ": " << added << " correspondence(s), smallest information "
-           << "eigenvalue " << smallest << " along [" << v.transpose().format(Eigen::IOFormat(3, 0, ", ")) << "] (w: δp, δθ·L)";
-      debug(text.str());
+    std::string text = "keyframe " + std::to_string(frame_i.keyframe) + ": " + std::to_string(added) +
+                       " correspondence(s), smallest information eigenvalue " + std::to_string(smallest);
+    if (smallest < options_.degenerate_min_eigenvalue) {
+      // The weakest direction only when it is flagged: this runs for every keyframe of every window.
+      std::ostringstream along;
+      along << es.eigenvectors().col(0).transpose().format(Eigen::IOFormat(3, 0, ", "));
+      text += " along [" + along.str() + "] (w: δp, δθ·L)";
     }
+    debug(text);
     if (smallest < options_.degenerate_min_eigenvalue) {
       context_.graph->flagDegenerate(name_, frame_i.keyframe, smallest);
     }

@@ -8,6 +8,13 @@
 
 namespace vilog::lidar {
 
+int distinctRings(const PointCloud& cloud, const std::vector<int>& indices, std::vector<std::uint16_t>& scratch) {
+  scratch.clear();
+  for (int k : indices) scratch.push_back(cloud.points[static_cast<std::size_t>(k)].ring);
+  std::sort(scratch.begin(), scratch.end());
+  return static_cast<int>(std::unique(scratch.begin(), scratch.end()) - scratch.begin());
+}
+
 LocalPlane fitLocalPlane(const PointCloud& cloud, const std::vector<int>& indices) {
   if (indices.size() < 3) throw std::invalid_argument("fitLocalPlane: fewer than 3 points");
   auto point = [&](int i) {

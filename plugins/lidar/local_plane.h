@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,6 +26,10 @@ struct LocalPlane {
   double planarity = 0;
   double max_distance_m = 0;
 };
+
+/// How many rings cloud.points[indices] come from (`scratch` is reused between calls). One ring's
+/// points lie on a scan line: the "plane" through them is any plane containing it.
+int distinctRings(const PointCloud& cloud, const std::vector<int>& indices, std::vector<std::uint16_t>& scratch);
 
 /// Fits the plane of cloud.points[indices] (at least 3 indices; std::invalid_argument otherwise).
 LocalPlane fitLocalPlane(const PointCloud& cloud, const std::vector<int>& indices);

@@ -1,6 +1,5 @@
 #include "plane_association.h"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -26,18 +25,12 @@ std::optional<FittedPlane> PlaneMap::fitPlane(const Eigen::Vector3d& p_j, const 
   // The nearest points of a far facade lie on one ring, metres from the next: a line, or across
   // a building's corner a bent line whose "plane" is the ring's cone (normal ~90° off the
   // facade's). Once more with more of them, which reach the next ring; else no plane.
-  auto rings = [&]() {
-    std::vector<std::uint16_t> r;
-    r.reserve(indices.size());
-    for (int k : indices) r.push_back(cloud_.points[static_cast<std::size_t>(k)].ring);
-    std::sort(r.begin(), r.end());
-    return std::unique(r.begin(), r.end()) - r.begin();
-  };
-  if (rings() < options.min_rings) {
+  std::vector<std::uint16_t> rings;
+  if (distinctRings(cloud_, indices, rings) < options.min_rings) {
     if (options.widen_for_rings <= 1) return std::nullopt;
     index_->nearest(p_j.cast<float>(), options.neighbours * options.widen_for_rings,
                     static_cast<float>(options.max_neighbour_distance_m), indices, squared);
-    if (rings() < options.min_rings) return std::nullopt;
+    if (distinctRings(cloud_, indices, rings) < options.min_rings) return std::nullopt;
   }
   const LocalPlane plane = fitLocalPlane(cloud_, indices);
   const double ratio = plane.eigenvalues(1) > 0 ? plane.eigenvalues(0) / plane.eigenvalues(1) : 1.0;

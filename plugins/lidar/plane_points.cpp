@@ -32,18 +32,12 @@ PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& i
       ++result.too_few_neighbours;
       continue;
     }
-    auto distinctRings = [&]() {
-      rings.clear();
-      for (int k : neighbours) rings.push_back(cloud.points[static_cast<std::size_t>(k)].ring);
-      std::sort(rings.begin(), rings.end());
-      return std::unique(rings.begin(), rings.end()) - rings.begin();
-    };
-    if (distinctRings() < options.min_rings) {
+    if (distinctRings(cloud, neighbours, rings) < options.min_rings) {
       if (options.widen_for_rings > 1 && found == options.neighbours) {
         index.nearest(Eigen::Vector3f(p.x, p.y, p.z), options.neighbours * options.widen_for_rings,
                       static_cast<float>(options.max_neighbour_distance_m), neighbours, squared);
       }
-      if (distinctRings() < options.min_rings) {
+      if (distinctRings(cloud, neighbours, rings) < options.min_rings) {
         ++result.one_ring;
         continue;
       }
