@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "graph/calibration_observability.h"
@@ -316,6 +317,46 @@ TEST(CalibrationHold, AWeaklyPinnedPositionIsNotAGauge) {
     EXPECT_GT(std::abs(direction(r, 0).dot(Vec3::UnitZ())), 0.999);
     EXPECT_GT(r.eigenvalues[1], 0.05);
   }
+}
+
+// Per-block holding: a held direction holds its part in each block where that part is a real share
+// of it, not where only a rounding-level leak of it lies (which would hold a whole 1-D block).
+SensorObservability twoBlocks(const Eigen::Vector4d& held_direction) {
+  SensorObservability s;
+  s.result.sensor = "cam0";
+  s.result.blocks = {"calib/cam0/lever", "calib/cam0/dt"};
+  s.result.tangent_size = 4;
+  s.offsets = {0, 3};
+  s.sizes = {3, 1};
+  s.sigma = Eigen::Vector4d(0.05, 0.05, 0.05, 0.02);
+  // Row i of `directions` is eigenvector i: the held one first, the rest completing a basis.
+  const Eigen::Vector4d v = held_direction.normalized();
+  const Eigen::HouseholderQR<Eigen::Matrix4d> qr(v * v.transpose() + 1e-9 * Eigen::Matrix4d::Identity());
+  Eigen::Matrix4d basis = qr.householderQ();
+  basis.col(0) = v;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 4; ++k) s.result.directions.push_back(basis(k, i));
+  }
+  s.result.held = {1, 0, 0, 0};
+  s.result.eigenvalues = {1e-3, 5, 5, 5};
+  return s;
+}
+
+TEST(CalibrationHold, ALeakOfAHeldDirectionDoesNotHoldAnotherBlock) {
+  // Held: the lever arm's z, with 1e-3 of it in the offset (as a window's eigen-decomposition
+  // gives it): the offset stays free, the lever arm loses z only.
+  const SensorObservability s = twoBlocks(Eigen::Vector4d(0, 0, 1, 1e-3));
+  const Eigen::MatrixXd lever = freeBasisOfBlock(s, 0);
+  ASSERT_EQ(lever.cols(), 2);
+  EXPECT_LT(lever.row(2).norm(), 1e-9);
+  EXPECT_EQ(freeBasisOfBlock(s, 1).cols(), 1);
+  // A direction shared for real (half its length in each): both blocks hold their part.
+  const SensorObservability shared = twoBlocks(Eigen::Vector4d(0, 0, 1, 1));
+  EXPECT_EQ(freeBasisOfBlock(shared, 0).cols(), 2);
+  EXPECT_EQ(freeBasisOfBlock(shared, 1).cols(), 0);
+  // Just below and at the share that counts.
+  EXPECT_EQ(freeBasisOfBlock(twoBlocks(Eigen::Vector4d(0, 0, 1, 0.9 * kHeldPartMin)), 1).cols(), 1);
+  EXPECT_EQ(freeBasisOfBlock(twoBlocks(Eigen::Vector4d(0, 0, 1, 1.1 * kHeldPartMin)), 1).cols(), 0);
 }
 
 // Through the graph manager: the held direction is not updated by the solve, the others are.

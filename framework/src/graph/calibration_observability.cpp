@@ -467,13 +467,16 @@ Eigen::MatrixXd freeBasisOfBlock(const SensorObservability& observability, std::
   const int first = observability.offsets.at(index);
   const int size = observability.sizes.at(index);
   const int n = r.tangent_size;
-  // The held directions' parts in this block (scaled coordinates).
+  // The held directions' parts in this block (scaled coordinates), those that are a real share
+  // of their direction (a unit vector): a held direction that lies almost wholly in the other
+  // blocks is held there. Counting its rounding-level leak here too (1e-4 of a lever-arm
+  // direction in a 1-D time offset) held a whole 1-D block every window, however well observed.
   std::vector<Eigen::VectorXd> parts;
   for (int i = 0; i < n; ++i) {
     if (!r.held[i]) continue;
     Eigen::VectorXd part(size);
     for (int k = 0; k < size; ++k) part[k] = r.directions[static_cast<std::size_t>(i) * n + first + k];
-    if (part.norm() > 1e-6) parts.push_back(part);
+    if (part.norm() >= kHeldPartMin) parts.push_back(part);
   }
   Eigen::MatrixXd free_z;
   if (parts.empty()) {

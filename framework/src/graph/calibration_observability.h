@@ -56,7 +56,11 @@ std::vector<SensorObservability> computeCalibrationObservability(
 /// block, so a held direction that spans several blocks is held in each block it touches (its
 /// part there): B = S_b · (orthogonal complement of the held directions' parts in the block's
 /// scaled coordinates), S_b = diag(σ₀) of the block. Has `size` columns when nothing touching the
-/// block is held, none when everything is.
+/// block is held, none when everything is. A held direction counts in a block only when its part
+/// there has a norm of at least kHeldPartMin (≥ 9 % of its squared length): moving such a block
+/// alone along a part below that changes the held direction by less than kHeldPartMin of the
+/// step, the rest of the step lying along directions the window observes.
+inline constexpr double kHeldPartMin = 0.3;
 Eigen::MatrixXd freeBasisOfBlock(const SensorObservability& observability, std::size_t index);
 
 }  // namespace vilog::kernel
