@@ -60,3 +60,13 @@ set_tests_properties(end_to_end.config_usage_lines PROPERTIES LABELS end_to_end 
 vilog_add_test(test_observability SOURCES observability_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_observability vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                  vilog_plugin_chi2)
+
+# The camera's time offset: a step on mav, per-keyframe offsets against one shared offset
+# (two 40 s runs). Not instrumented (not `unit`).
+vilog_add_test(test_camera_time_offset SOURCES camera_time_offset_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_time_offset vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
+# Its accuracy on urban VIG, 3 seeds × 4 offsets of 130 s (label `long`: ~15 min on 2 cores).
+vilog_add_test(test_camera_time_offset_sweep SOURCES camera_time_offset_sweep_test.cpp LABELS long)
+add_dependencies(test_camera_time_offset_sweep vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_gnss vilog_plugin_chi2)
