@@ -25,15 +25,21 @@ ParamSchema cameraParameters() {
           .greaterThan(0.0)
           .range(0.0, 1000.0)
           .unit("Hz"),
-      ParamSpec::map("intrinsics", "pinhole + radial-tangential model of the distorted pixels",
-                     {ParamSpec::real("fx", "focal length along u").required().greaterThan(0.0).unit("px"),
+      ParamSpec::map("intrinsics", "pinhole camera with a lens model for the distorted pixels",
+                     {ParamSpec::string("model", "radtan: radial-tangential (k1 k2 p1 p2 k3); "
+                                                 "equidistant: Kannala-Brandt fisheye (k1 k2 k3 k4)")
+                          .withDefault("radtan")
+                          .oneOf({"radtan", "equidistant"}),
+                      ParamSpec::real("fx", "focal length along u").required().greaterThan(0.0).unit("px"),
                       ParamSpec::real("fy", "focal length along v").required().greaterThan(0.0).unit("px"),
                       ParamSpec::real("cx", "principal point u").required().range(-1e5, 1e5).unit("px"),
                       ParamSpec::real("cy", "principal point v").required().range(-1e5, 1e5).unit("px"),
                       ParamSpec::integer("width", "image width").required().range(1, 100000).unit("px"),
                       ParamSpec::integer("height", "image height").required().range(1, 100000).unit("px"),
-                      ParamSpec::vector("distortion", 5, "k1 k2 p1 p2 k3 (OpenCV's order)")
-                          .withDefault("[0, 0, 0, 0, 0]")
+                      ParamSpec::vector("distortion", -1,
+                                        "radtan: 5 numbers k1 k2 p1 p2 k3 (OpenCV's order); "
+                                        "equidistant: 4 numbers k1 k2 k3 k4 (cv::fisheye's); "
+                                        "absent: no distortion")
                           .range(-10.0, 10.0)})
           .required(),
       ParamSpec::any("T_b_c",
@@ -108,6 +114,54 @@ ParamSchema cameraParameters() {
           .withDefault("0.1")
           .range(0.0, 90.0)
           .unit("deg"),
+      ParamSpec::map(
+          "tracker",
+          "the front end for image input (Shi-Tomasi corners, pyramidal KLT, forward-backward "
+          "check, RANSAC F or H); feature-frame input does not use it",
+          {ParamSpec::integer("max_features", "tracks kept a frame; new corners fill up to it")
+               .withDefault("150")
+               .range(1, 10000),
+           ParamSpec::real("min_distance_px", "minimum distance between two features")
+               .withDefault("30.0")
+               .range(1.0, 1000.0)
+               .unit("px"),
+           ParamSpec::real("quality_level", "Shi-Tomasi: a corner's minimum eigenvalue over the best one's")
+               .withDefault("0.01")
+               .greaterThan(0.0)
+               .range(0.0, 1.0),
+           ParamSpec::integer("window_px", "KLT window side (odd)").withDefault("21").range(3, 101).unit("px"),
+           ParamSpec::integer("pyramid_levels", "KLT pyramid levels above the image").withDefault("3").range(0, 8),
+           ParamSpec::real("fb_threshold_px", "forward-backward check: largest |x - back(forward(x))|")
+               .withDefault("0.5")
+               .greaterThan(0.0)
+               .range(0.0, 100.0)
+               .unit("px"),
+           ParamSpec::real("max_patch_error",
+                           "KLT's mean absolute grey difference of the window at the end (0-255): "
+                           "a track above it ends")
+               .withDefault("40.0")
+               .greaterThan(0.0)
+               .range(0.0, 255.0),
+           ParamSpec::boolean("ransac", "the geometric check (fundamental matrix or homography)")
+               .withDefault("true"),
+           ParamSpec::real("ransac_threshold_px",
+                           "RANSAC inlier threshold, in pixels of the undistorted pinhole of "
+                           "focal (fx + fy) / 2")
+               .withDefault("1.0")
+               .greaterThan(0.0)
+               .range(0.0, 100.0)
+               .unit("px"),
+           ParamSpec::real("ransac_confidence", "RANSAC confidence").withDefault("0.99").range(0.5, 0.999999),
+           ParamSpec::real("homography_min_ratio",
+                           "the homography's inliers are kept (planar scene, pure rotation) when "
+                           "they number at least this times the fundamental matrix's")
+               .withDefault("0.9")
+               .range(0.0, 1.0),
+           ParamSpec::integer("border_px", "no new corner nearer the image edge than this")
+               .withDefault("10")
+               .range(0, 1000)
+               .unit("px")})
+          .withDefault("{}"),
   };
 }
 
@@ -124,20 +178,30 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
   const YAML::Node K = paramChild(params, "intrinsics");
   const std::string k_prefix = joinParamKey(prefix, "intrinsics");
   if (!K || !K.IsMap()) throw ConfigError(k_prefix, "the camera intrinsics (a map)");
-  o.intrinsics.fx = required<double>(K, "fx", k_prefix);
-  o.intrinsics.fy = required<double>(K, "fy", k_prefix);
-  o.intrinsics.cx = required<double>(K, "cx", k_prefix);
-  o.intrinsics.cy = required<double>(K, "cy", k_prefix);
-  o.intrinsics.width = required<int>(K, "width", k_prefix);
-  o.intrinsics.height = required<int>(K, "height", k_prefix);
-  const std::vector<double> d =
-      readParam(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0, 0.0}, k_prefix);
-  if (d.size() != 5) throw ConfigError(joinParamKey(k_prefix, "distortion"), "5 numbers: k1 k2 p1 p2 k3");
-  o.intrinsics.k1 = d[0];
-  o.intrinsics.k2 = d[1];
-  o.intrinsics.p1 = d[2];
-  o.intrinsics.p2 = d[3];
-  o.intrinsics.k3 = d[4];
+  const std::string model = readParam(K, "model", std::string("radtan"), k_prefix);
+  const double fx = required<double>(K, "fx", k_prefix), fy = required<double>(K, "fy", k_prefix);
+  const double cx = required<double>(K, "cx", k_prefix), cy = required<double>(K, "cy", k_prefix);
+  const int width = required<int>(K, "width", k_prefix), height = required<int>(K, "height", k_prefix);
+  if (model == "radtan") {
+    const std::vector<double> d =
+        readParam(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0, 0.0}, k_prefix);
+    if (d.size() != 5) throw ConfigError(joinParamKey(k_prefix, "distortion"), "5 numbers: k1 k2 p1 p2 k3");
+    PinholeRadtan r;
+    r.fx = fx, r.fy = fy, r.cx = cx, r.cy = cy, r.width = width, r.height = height;
+    r.k1 = d[0], r.k2 = d[1], r.p1 = d[2], r.p2 = d[3], r.k3 = d[4];
+    o.intrinsics = radtanCamera(r);
+  } else if (model == "equidistant") {
+    const std::vector<double> d = readParam(K, "distortion", std::vector<double>{0.0, 0.0, 0.0, 0.0}, k_prefix);
+    if (d.size() != 4) {
+      throw ConfigError(joinParamKey(k_prefix, "distortion"), "4 numbers for model equidistant: k1 k2 k3 k4");
+    }
+    PinholeEquidistant e;
+    e.fx = fx, e.fy = fy, e.cx = cx, e.cy = cy, e.width = width, e.height = height;
+    e.k1 = d[0], e.k2 = d[1], e.k3 = d[2], e.k4 = d[3];
+    o.intrinsics = equidistantCamera(e);
+  } else {
+    throw ConfigError(joinParamKey(k_prefix, "model"), "radtan or equidistant");
+  }
   const YAML::Node T = paramChild(params, "T_b_c");
   if (!T || T.IsNull()) throw ConfigError(joinParamKey(prefix, "T_b_c"), "the camera extrinsic T_b_c");
   o.T_b_c = readPoseParameter(T, joinParamKey(prefix, "T_b_c"));
@@ -166,6 +230,22 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
     throw ConfigError(joinParamKey(prefix, "max_depth_m"), "more than min_depth_m");
   }
   o.min_parallax_deg = readParam(params, "min_parallax_deg", o.min_parallax_deg, prefix);
+  const YAML::Node tr = paramChild(params, "tracker");
+  const std::string t_prefix = joinParamKey(prefix, "tracker");
+  FeatureTrackerOptions& t = o.tracker;
+  t.max_features = readParam(tr, "max_features", t.max_features, t_prefix);
+  t.min_distance_px = readParam(tr, "min_distance_px", t.min_distance_px, t_prefix);
+  t.quality_level = readParam(tr, "quality_level", t.quality_level, t_prefix);
+  t.window_px = readParam(tr, "window_px", t.window_px, t_prefix);
+  if (t.window_px % 2 == 0) throw ConfigError(joinParamKey(t_prefix, "window_px"), "an odd number");
+  t.pyramid_levels = readParam(tr, "pyramid_levels", t.pyramid_levels, t_prefix);
+  t.fb_threshold_px = readParam(tr, "fb_threshold_px", t.fb_threshold_px, t_prefix);
+  t.max_patch_error = readParam(tr, "max_patch_error", t.max_patch_error, t_prefix);
+  t.ransac = readParam(tr, "ransac", t.ransac, t_prefix);
+  t.ransac_threshold_px = readParam(tr, "ransac_threshold_px", t.ransac_threshold_px, t_prefix);
+  t.ransac_confidence = readParam(tr, "ransac_confidence", t.ransac_confidence, t_prefix);
+  t.homography_min_ratio = readParam(tr, "homography_min_ratio", t.homography_min_ratio, t_prefix);
+  t.border_px = readParam(tr, "border_px", t.border_px, t_prefix);
   return o;
 }
 

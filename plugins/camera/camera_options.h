@@ -3,7 +3,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "camera_intrinsics.h"
+#include "camera_model.h"
+#include "feature_tracker.h"
 #include "vilog/parameters.h"
 #include "vilog/pose.h"
 
@@ -19,7 +20,7 @@ enum class OffsetEstimation { kPerKeyframe, kShared };
 /// their defaults, ranges and units).
 struct CameraOptions {
   double rate_hz = 10.0;
-  PinholeRadtan intrinsics;
+  CameraModel intrinsics;           // pinhole-radtan or pinhole-equidistant
   Pose T_b_c;                       // the initial guess (or the constant) of the extrinsic
   bool estimate_extrinsic = true;   // calib/<name>/extrinsic
   double extrinsic_sigma_m = 0.05;  // its prior, per axis
@@ -35,6 +36,7 @@ struct CameraOptions {
   double min_depth_m = 0.5;
   double max_depth_m = 100.0;
   double min_parallax_deg = 0.1;        // to triangulate a feature
+  FeatureTrackerOptions tracker;        // the front end, for Image input
 };
 
 /// The declared parameters (Plugin::parameters()).

@@ -37,6 +37,8 @@ void CameraPlugin::configure(const YAML::Node& params, const PluginContext& cont
   waiting_factors_.clear();
   newest_keyframe_ = kNoKeyframe;
   last_stamp_.reset();
+  tracker_.reset();
+  last_image_stamp_.reset();
   frames_with_features_ = 0;
   priors_emitted_ = false;
   last_dt_s_ = options_.dt_init_s;
@@ -110,11 +112,33 @@ std::size_t CameraPlugin::featureCount() const {
 }
 
 void CameraPlugin::consume(const MeasurementData& measurement) {
+  if (const auto* image = std::get_if<Image>(&measurement)) {
+    if (last_image_stamp_ && image->stamp <= *last_image_stamp_) {
+      warn("camera image at " + formatSeconds(image->stamp) + " s dropped: its stamp is not after the previous image's (" +
+           formatSeconds(*last_image_stamp_) + " s)");
+      return;
+    }
+    if (!tracker_) tracker_ = std::make_unique<FeatureTracker>(options_.intrinsics, options_.tracker);
+    FeatureFrame tracked;
+    try {
+      tracked = tracker_->track(*image);
+    } catch (const InputError& e) {
+      throw InputError("camera sensor '" + name_ + "': " + e.what());
+    }
+    last_image_stamp_ = image->stamp;
+    consumeFrame(tracked);
+    return;
+  }
   const auto* frame = std::get_if<FeatureFrame>(&measurement);
   if (frame == nullptr) {
-    throw InputError("camera sensor '" + name_ + "': a measurement that is not a feature frame, at " +
+    throw InputError("camera sensor '" + name_ + "': a measurement that is neither an image nor a feature frame, at " +
                      formatSeconds(stampOf(measurement)) + " s");
   }
+  consumeFrame(*frame);
+}
+
+void CameraPlugin::consumeFrame(const FeatureFrame& input) {
+  const FeatureFrame* frame = &input;
   if (last_stamp_ && frame->stamp <= *last_stamp_) {
     warn(at(frame->stamp) + "dropped: its stamp is not after the previous frame's (" +
          formatSeconds(*last_stamp_) + " s)");
@@ -126,7 +150,7 @@ void CameraPlugin::consume(const MeasurementData& measurement) {
   kept.features.reserve(frame->features.size());
   std::unordered_set<std::uint64_t> ids;
   std::size_t bad = 0, outside = 0, repeated = 0;
-  const PinholeRadtan& K = options_.intrinsics;
+  const CameraModel& K = options_.intrinsics;
   for (const Feature& f : frame->features) {
     if (!f.uv.allFinite() || !f.velocity_px.allFinite()) {
       ++bad;

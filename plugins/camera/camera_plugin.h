@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -17,7 +18,11 @@ namespace vilog::camera {
 /// The `camera` sensor plugin (modality V): inverse-depth features observed in camera keyframes
 /// (reprojection factors, eq. 6–8), with the camera-IMU extrinsic and the time offset estimated
 /// online. Input: feature frames (tracks with ids, distorted pixels, pixel velocities), as the
-/// simulator or a tracker gives them.
+/// simulator gives them, or images, which the plugin's own front end turns into feature frames
+/// (FeatureTracker, feature_tracker.h: Shi–Tomasi corners, pyramidal KLT with a
+/// forward-backward check, RANSAC on undistorted points with a fundamental matrix or, on planar
+/// scenes, a homography, a min-distance mask; options `tracker.*`). Either way the same frames
+/// reach the estimation below.
 ///
 /// Frames: every feature is checked (finite, inside the image, undistortable) and undistorted
 /// to normalised coordinates; its pixel velocity goes through the inverse distortion Jacobian;
@@ -62,7 +67,9 @@ class CameraPlugin final : public SensorPlugin {
 
   Modality modality() const override { return modality::kVisual; }
   void initialize(const SensorContext& context) override;
-  /// A FeatureFrame; any other payload throws InputError. A frame whose stamp is not after the
+  /// An Image (mono or BGR: through the tracker into a FeatureFrame) or a FeatureFrame; any
+  /// other payload throws InputError, and so does an image that does not fit the intrinsics
+  /// (size), is empty or whose step or data are short (naming its stamp). A frame whose stamp is not after the
   /// previous one's is dropped with a warning naming its stamp; features with a non-finite
   /// pixel or velocity, outside the image, repeated ids or not undistortable are dropped (one
   /// warning a frame). An empty frame (darkness) is accepted and requests nothing.
@@ -116,6 +123,7 @@ class CameraPlugin final : public SensorPlugin {
   };
 
   void warn(const std::string& message) const;
+  void consumeFrame(const FeatureFrame& frame);
   void processPending();
   void registerFrame(KeyframeId kf, Timestamp kf_stamp, const PendingFrame& frame, double dt_requested);
   void tryTriangulate(std::uint64_t id, Track& track, WindowBatch& batch);
@@ -139,6 +147,8 @@ class CameraPlugin final : public SensorPlugin {
   std::vector<std::shared_ptr<const Factor>> waiting_factors_;  // offset priors, to the next emit
   KeyframeId newest_keyframe_ = kNoKeyframe;
   std::optional<Timestamp> last_stamp_;
+  std::unique_ptr<FeatureTracker> tracker_;  // made on the first image
+  std::optional<Timestamp> last_image_stamp_;
   long frames_with_features_ = 0;
   bool priors_emitted_ = false;
   double last_dt_s_ = 0.0;  // the offset of the last camera keyframe that left

@@ -1,9 +1,12 @@
-# The camera estimator pieces: the pinhole-radtan model, the reprojection factor with the time
+# The camera estimator pieces: the lens models (pinhole-radtan, pinhole-equidistant, the
+# CameraModel over both), the reprojection factor with the time
 # offset compensation (eq. 6–8), the offsets' random walk and the triangulation. One object
 # library, compiled with the plugin's flags, linked by the plugin and by tests/camera.
 vilog_add_plugin_objects(vilog_camera_factor
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/camera_intrinsics.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/camera_equidistant.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/camera_model.cpp
     ${CMAKE_CURRENT_LIST_DIR}/reprojection_factor.cpp
     ${CMAKE_CURRENT_LIST_DIR}/offset_random_walk.cpp
     ${CMAKE_CURRENT_LIST_DIR}/triangulation.cpp

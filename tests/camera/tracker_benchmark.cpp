@@ -1,0 +1,70 @@
+// Google Benchmark: FeatureTracker::track per frame (KLT forward and backward, RANSAC F and H,
+// the spreading mask, new corners) on the graf sequence (graf_sequence.h) resized to EuRoC
+// cam0's 752 × 480 and to the i2Nav camera's 1600 × 1200, 150 features, default options. The
+// frames run 0 … 30 … 0 … so that consecutive frames are always neighbours on the path.
+// BM_DetectOnly (the first frame of a sequence, corners only) is the baseline in the same run.
+//   cmake --build <build> --target camera_tracker_benchmark
+//   <build>/bin/camera_tracker_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "feature_tracker.h"
+#include "graf_sequence.h"
+
+namespace {
+
+using namespace vilog;
+using namespace vilog::camera;
+
+std::vector<Image> sequence(int width, int height) {
+  const cv::Mat graf = testing::loadGray("graf1.png");
+  cv::Mat resized;
+  cv::resize(graf, resized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  const std::vector<cv::Matx33d> path = testing::grafPath(30, double(width) / graf.cols, double(height) / graf.rows);
+  std::vector<Image> frames;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    frames.push_back(testing::toImage(testing::warp(resized, path[k], resized.size()), 0));
+  }
+  return frames;
+}
+
+void BM_TrackFrame(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  std::vector<Image> frames = sequence(width, height);
+  FeatureTrackerOptions options;
+  options.max_features = 150;
+  FeatureTracker tracker(testing::pinholeCamera(width, height, 0.75 * width), options);
+  const int n = static_cast<int>(frames.size());
+  long frame = 0;
+  double features = 0.0;
+  tracker.track(frames[0]);
+  for (auto _ : state) {
+    ++frame;
+    const long phase = frame % (2 * (n - 1));
+    Image& image = frames[static_cast<std::size_t>(phase < n ? phase : 2 * (n - 1) - phase)];
+    image.stamp = fromSeconds(0.05 * frame);
+    const FeatureFrame out = tracker.track(image);
+    features += out.features.size();
+    benchmark::DoNotOptimize(out.features.data());
+  }
+  state.counters["features"] = features / std::max<long>(1, frame);
+}
+BENCHMARK(BM_TrackFrame)->Args({752, 480})->Args({1600, 1200})->Unit(benchmark::kMillisecond);
+
+void BM_DetectOnly(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  const std::vector<Image> frames = sequence(width, height);
+  FeatureTrackerOptions options;
+  options.max_features = 150;
+  FeatureTracker tracker(testing::pinholeCamera(width, height, 0.75 * width), options);
+  for (auto _ : state) {
+    tracker.reset();
+    benchmark::DoNotOptimize(tracker.track(frames[15]).features.data());
+  }
+}
+BENCHMARK(BM_DetectOnly)->Args({752, 480})->Args({1600, 1200})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
