@@ -129,7 +129,7 @@ ParamSchema cameraParameters() {
                .withDefault("0.01")
                .greaterThan(0.0)
                .range(0.0, 1.0),
-           ParamSpec::integer("window_px", "KLT window side (odd)").withDefault("21").range(3, 101).unit("px"),
+           ParamSpec::integer("window_px", "KLT window side (odd)").withDefault("15").range(3, 101).unit("px"),
            ParamSpec::integer("pyramid_levels", "KLT pyramid levels above the image").withDefault("3").range(0, 8),
            ParamSpec::real("fb_threshold_px", "forward-backward check: largest |x - back(forward(x))|")
                .withDefault("0.5")

@@ -30,6 +30,103 @@ bool inside(const cv::Point2f& p, int width, int height, float margin) {
   return p.x >= margin && p.y >= margin && p.x < width - 1 - margin && p.y < height - 1 - margin;
 }
 
+// Shi–Tomasi corners as cv::goodFeaturesToTrack finds them (blockSize 3, Sobel 3: the smaller
+// eigenvalue of the structure tensor summed over 3 × 3, 3 × 3 non-maximum suppression, a
+// threshold of `quality` × the best response inside the mask, strongest first at least
+// `min_distance` apart), but the response is computed only where the mask is open (and the
+// pixel around it, for the suppression): the tracks' discs close most of the image, and
+// cv::cornerMinEigenVal over the whole image was the larger part of a frame's time. Pixels on
+// the image's outer row and column are not corners (their 3 × 3 sum would leave the image).
+std::vector<cv::Point2f> detectCorners(const cv::Mat& gray, const cv::Mat& mask, int wanted, double quality,
+                                       double min_distance) {
+  const int rows = gray.rows, cols = gray.cols;
+  if (rows < 5 || cols < 5) return {};
+  cv::Mat dx, dy;
+  cv::spatialGradient(gray, dx, dy, 3, cv::BORDER_REPLICATE);
+  cv::Mat near_open;
+  cv::dilate(mask, near_open, cv::Mat());
+  // λ_min of [a b; b c], the sums over the 3 × 3 block (in Sobel units; the scale cancels in the
+  // relative threshold).
+  cv::Mat eig(gray.size(), CV_32F, cv::Scalar(0));
+  double best = 0.0;
+  for (int y = 2; y < rows - 2; ++y) {
+    const unsigned char* open = near_open.ptr<unsigned char>(y);
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    float* e = eig.ptr<float>(y);
+    for (int x = 2; x < cols - 2; ++x) {
+      if (open[x] == 0) continue;
+      double a = 0.0, b = 0.0, c = 0.0;
+      for (int v = -1; v <= 1; ++v) {
+        const short* gx = dx.ptr<short>(y + v);
+        const short* gy = dy.ptr<short>(y + v);
+        for (int u = -1; u <= 1; ++u) {
+          const double ix = gx[x + u], iy = gy[x + u];
+          a += ix * ix;
+          b += ix * iy;
+          c += iy * iy;
+        }
+      }
+      const double half_diff = 0.5 * (a - c);
+      const double lambda = 0.5 * (a + c) - std::sqrt(half_diff * half_diff + b * b);
+      e[x] = static_cast<float>(lambda);
+      if (m[x] != 0) best = std::max(best, lambda);
+    }
+  }
+  if (!(best > 0.0)) return {};
+  const float threshold = static_cast<float>(quality * best);
+  struct Candidate {
+    float value;
+    int x, y;
+  };
+  std::vector<Candidate> candidates;
+  for (int y = 2; y < rows - 2; ++y) {
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    const float* up = eig.ptr<float>(y - 1);
+    const float* e = eig.ptr<float>(y);
+    const float* down = eig.ptr<float>(y + 1);
+    for (int x = 2; x < cols - 2; ++x) {
+      const float v = e[x];
+      if (m[x] == 0 || !(v >= threshold) || !(v > 0.0f)) continue;
+      if (v < up[x - 1] || v < up[x] || v < up[x + 1] || v < e[x - 1] || v < e[x + 1] || v < down[x - 1] ||
+          v < down[x] || v < down[x + 1]) {
+        continue;
+      }
+      candidates.push_back({v, x, y});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.value != b.value) return a.value > b.value;
+    return a.y != b.y ? a.y < b.y : a.x < b.x;
+  });
+  // Strongest first, at least min_distance from every one taken (a grid of min_distance cells).
+  const double d2 = min_distance * min_distance;
+  const int g = std::max(1, static_cast<int>(std::floor(min_distance)));
+  const int gw = (gray.cols + g - 1) / g, gh = (gray.rows + g - 1) / g;
+  std::vector<std::vector<cv::Point2f>> grid(static_cast<std::size_t>(gw) * gh);
+  std::vector<cv::Point2f> corners;
+  for (const Candidate& c : candidates) {
+    if (static_cast<int>(corners.size()) >= wanted) break;
+    const int gx = c.x / g, gy = c.y / g;
+    bool near = false;
+    for (int yy = std::max(0, gy - 1); yy <= std::min(gh - 1, gy + 1) && !near; ++yy) {
+      for (int xx = std::max(0, gx - 1); xx <= std::min(gw - 1, gx + 1) && !near; ++xx) {
+        for (const cv::Point2f& p : grid[static_cast<std::size_t>(yy) * gw + xx]) {
+          const double dx = p.x - c.x, dy = p.y - c.y;
+          if (dx * dx + dy * dy < d2) {
+            near = true;
+            break;
+          }
+        }
+      }
+    }
+    if (near) continue;
+    const cv::Point2f p(static_cast<float>(c.x), static_cast<float>(c.y));
+    grid[static_cast<std::size_t>(gy) * gw + gx].push_back(p);
+    corners.push_back(p);
+  }
+  return corners;
+}
+
 }  // namespace
 
 struct FeatureTracker::State {
@@ -163,8 +260,8 @@ FeatureFrame FeatureTracker::track(const Image& image) {
     std::vector<unsigned char> keep(kept.size(), 0);
     if (a.size() >= 8) {
       std::vector<unsigned char> in_f, in_h;
-      const cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, o.ransac_threshold_px, o.ransac_confidence, in_f);
-      const cv::Mat H = cv::findHomography(a, b, cv::RANSAC, o.ransac_threshold_px, in_h, 2000, o.ransac_confidence);
+      const cv::Mat F = cv::findFundamentalMat(a, b, cv::USAC_DEFAULT, o.ransac_threshold_px, o.ransac_confidence, in_f);
+      const cv::Mat H = cv::findHomography(a, b, cv::USAC_DEFAULT, o.ransac_threshold_px, in_h, 2000, o.ransac_confidence);
       const int nf = F.empty() ? 0 : static_cast<int>(std::count(in_f.begin(), in_f.end(), 1));
       const int nh = H.empty() ? 0 : static_cast<int>(std::count(in_h.begin(), in_h.end(), 1));
       stats.fundamental_inliers = nf;
@@ -242,8 +339,7 @@ FeatureFrame FeatureTracker::track(const Image& image) {
   // 4. New corners outside the mask.
   const int wanted = o.max_features - static_cast<int>(spread.size());
   if (wanted > 0) {
-    std::vector<cv::Point2f> corners;
-    cv::goodFeaturesToTrack(gray, corners, wanted, o.quality_level, o.min_distance_px, mask);
+    const std::vector<cv::Point2f> corners = detectCorners(gray, mask, wanted, o.quality_level, o.min_distance_px);
     for (const cv::Point2f& c : corners) {
       if (!s.camera.undistort({c.x, c.y})) continue;  // outside the lens model: the estimator cannot use it
       TrackPoint t;

@@ -13,7 +13,7 @@ struct FeatureTrackerOptions {
   int max_features = 150;          // tracks kept a frame; new corners fill up to it
   double min_distance_px = 30.0;   // between two features (the spreading mask's radius)
   double quality_level = 0.01;     // Shi–Tomasi: a corner's min eigenvalue over the best one's
-  int window_px = 21;              // KLT window side (odd)
+  int window_px = 15;              // KLT window side (odd)
   int pyramid_levels = 3;          // KLT pyramid levels above the image (0: the image only)
   double fb_threshold_px = 0.5;    // forward-backward: |x − KLT⁻¹(KLT(x))| at most this
   double max_patch_error = 40.0;   // KLT's mean absolute grey difference of the window, 0 … 255
@@ -57,14 +57,18 @@ struct TrackerStats {
 ///  2. RANSAC on the undistorted points (CameraModel::undistort, drawn as the pinhole of focal
 ///     meanFocal() about the image centre, so the threshold is in pixels): a fundamental matrix
 ///     (cv::findFundamentalMat, 3-D scenes) and a homography (cv::findHomography, where F is
-///     degenerate: a planar scene or a pure rotation). Model selection: H's inlier set is used
+///     degenerate: a planar scene or a pure rotation), both with OpenCV's USAC (LO-RANSAC:
+///     plain RANSAC stops at the first minimal sample that explains enough at 0.99 confidence,
+///     and a 4-point homography of nearby points can leave a tenth of good tracks outside). Model selection: H's inlier set is used
 ///     when H has at least homography_min_ratio × F's inliers, i.e. when a homography explains
 ///     about what F does (F then has freedom the data do not fix: outliers moving along their
 ///     epipolar lines pass it); otherwise F's. Fewer than 8 tracks: no check.
 ///  3. Spreading: the tracks, oldest first, each blank a disc of min_distance_px in a mask; a
 ///     track inside an older one's disc ends.
-///  4. New Shi–Tomasi corners (cv::goodFeaturesToTrack, quality_level, min_distance_px) outside
-///     the mask and border_px from the edge, up to max_features tracks.
+///  4. New Shi–Tomasi corners outside the mask and border_px from the edge, up to max_features
+///     tracks: cv::goodFeaturesToTrack's rule (quality_level, min_distance_px, strongest first),
+///     with the response computed only where the mask is open (a quarter of the image once the
+///     tracks are spread) instead of over the whole image.
 /// Output: every track with its id (new ids count up from 1, a track that ends never comes
 /// back: a corner found again later is a new id), its distorted pixel, and its pixel velocity
 /// (this frame's pixel minus the last one's over the stamps' difference; zero on a track's

@@ -26,14 +26,14 @@ TEST(CameraImageInput, ReadsTheTrackerOptionsAndTheLensModel) {
   EXPECT_EQ(defaults.tracker.max_features, 150);
   const CameraOptions set = readCameraOptions(
       params(", tracker: {max_features: 90, min_distance_px: 12, fb_threshold_px: 0.8, "
-             "ransac_threshold_px: 2, pyramid_levels: 4, window_px: 15}"),
+             "ransac_threshold_px: 2, pyramid_levels: 4, window_px: 21}"),
       "sensors.cam0");
   EXPECT_EQ(set.tracker.max_features, 90);
   EXPECT_DOUBLE_EQ(set.tracker.min_distance_px, 12.0);
   EXPECT_DOUBLE_EQ(set.tracker.fb_threshold_px, 0.8);
   EXPECT_DOUBLE_EQ(set.tracker.ransac_threshold_px, 2.0);
   EXPECT_EQ(set.tracker.pyramid_levels, 4);
-  EXPECT_EQ(set.tracker.window_px, 15);
+  EXPECT_EQ(set.tracker.window_px, 21);
   EXPECT_THROW(readCameraOptions(params(", tracker: {window_px: 14}"), "sensors.cam0"), ConfigError);
 
   const YAML::Node fisheye = validateParameters(

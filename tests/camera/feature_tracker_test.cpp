@@ -395,6 +395,27 @@ TEST_F(ShiftedGraf, FeaturesKeepTheirDistanceAndTheCap) {
   }
 }
 
+// The tracker's own Shi–Tomasi (computed only where the mask is open) against
+// cv::goodFeaturesToTrack on the first frame, where the mask is the border band only.
+TEST(FeatureTracker, FirstCornersAreGoodFeaturesToTrack) {
+  const cv::Mat gray = loadGray("graf1.png");
+  FeatureTrackerOptions options;
+  FeatureTracker tracker(testing::pinholeCamera(gray.cols, gray.rows, 600.0), options);
+  const FeatureFrame out = tracker.track(toImage(gray, fromSeconds(1.0)));
+  cv::Mat mask(gray.size(), CV_8UC1, cv::Scalar(0));
+  const int b = options.border_px;
+  mask(cv::Rect(b, b, gray.cols - 2 * b, gray.rows - 2 * b)).setTo(255);
+  std::vector<cv::Point2f> reference;
+  cv::goodFeaturesToTrack(gray, reference, options.max_features, options.quality_level, options.min_distance_px, mask);
+  ASSERT_EQ(out.features.size(), reference.size());
+  int same = 0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    same += (out.features[i].uv - Eigen::Vector2d(reference[i].x, reference[i].y)).norm() < 0.5;
+  }
+  // The same corners in the same order (float sums in another order may swap a near tie).
+  EXPECT_GE(same, static_cast<int>(0.95 * reference.size())) << same << " of " << reference.size();
+}
+
 TEST(FeatureTracker, BgrImagesTrackAsTheirGrey) {
   const cv::Mat bgr = cv::imread(std::string(VILOG_SHARED_DATA_DIR) + "/images/graf1.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(bgr.empty());

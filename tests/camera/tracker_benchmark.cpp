@@ -7,6 +7,7 @@
 //   <build>/bin/camera_tracker_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "feature_tracker.h"
@@ -31,6 +32,7 @@ std::vector<Image> sequence(int width, int height) {
 
 void BM_TrackFrame(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  cv::setNumThreads(static_cast<int>(state.range(2)));
   std::vector<Image> frames = sequence(width, height);
   FeatureTrackerOptions options;
   options.max_features = 150;
@@ -50,10 +52,13 @@ void BM_TrackFrame(benchmark::State& state) {
   }
   state.counters["features"] = features / std::max<long>(1, frame);
 }
-BENCHMARK(BM_TrackFrame)->Args({752, 480})->Args({1600, 1200})->Unit(benchmark::kMillisecond);
+// The third argument: OpenCV's threads (1: the tracker alone on one core, as it runs beside the
+// estimator; 0 would be OpenCV's default, every core).
+BENCHMARK(BM_TrackFrame)->Args({752, 480, 1})->Args({1600, 1200, 1})->Args({752, 480, 2})->Unit(benchmark::kMillisecond);
 
 void BM_DetectOnly(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  cv::setNumThreads(1);
   const std::vector<Image> frames = sequence(width, height);
   FeatureTrackerOptions options;
   options.max_features = 150;
