@@ -9,11 +9,12 @@ vilog_add_test(test_camera_factor
 # The front end (plugins/camera/feature_tracker.*, OpenCV): the graf sequence of
 # ../shared/data/images (tracks against the true homographies, injected outliers against the
 # forward-backward check and the homography RANSAC), two planes in depth (F-RANSAC), ids,
-# velocities, the spreading, bad images;
+# the basketball pair against a dense flow (FB), velocities, the spreading, bad images;
 # the lens models against OpenCV's; the plugin's image input.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d video)
 vilog_add_test(test_camera_tracker
-  SOURCES feature_tracker_test.cpp feature_tracker_two_planes_test.cpp lens_models_opencv_test.cpp
+  SOURCES feature_tracker_test.cpp feature_tracker_two_planes_test.cpp feature_tracker_basketball_test.cpp
+          lens_models_opencv_test.cpp
           camera_image_input_test.cpp graf_sequence.cpp
   LIBRARIES vilog_plugin_camera_objects vilog_camera_tracker vilog_camera_factor opencv_imgcodecs)
 target_include_directories(test_camera_tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
