@@ -49,7 +49,8 @@ TEST(Basketball, ContinuedTracksAgreeWithAnIndependentDenseFlow) {
   std::cout << "[ info ] basketball: " << with.within_1px << " of " << with.continued
             << " continued tracks within 1 px of Farneback's flow with the checks (" << with.rejected_fb
             << " FB rejections), " << without.within_1px << " of " << without.continued << " without\n";
-  // The pair holds ~60 corners at the default quality and spacing (little texture at 640 × 480).
+  // The pair has little texture: at the default quality and spacing it holds fewer corners than
+  // max_features (the count is in docs/benchmarks.md).
   EXPECT_GE(with.continued, 40);
   EXPECT_GE(with.within_1px, 0.95 * with.continued);
   // What the checks remove are tracks the dense flow disagrees with.

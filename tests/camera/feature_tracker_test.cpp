@@ -199,7 +199,7 @@ TEST_F(GrafSequence, HomographyRansacRejectsAPatchMovingAgainstTheScene) {
             << " with RANSAC, " << bad_without << " without; " << rejected << " rejected by RANSAC; "
             << all_bad_with << " tracks > 2 px off anywhere with RANSAC\n";
   // The control: without the check the patch's tracks come through (the injection works; the
-  // patch's interior holds about 8 features at min_distance_px, over 24 frames).
+  // patch's interior holds a few features at min_distance_px on each of its 24 frames).
   EXPECT_GT(bad_without, 40);
   // With it they are rejected (none gets through), as RANSAC's rejections show.
   EXPECT_EQ(bad_with, 0);
