@@ -51,6 +51,7 @@ WindowRecord window0() {
   w.factors_before = {{'I', 2}, {'G', 3}, {'P', 1}, {'W', 4}};
   w.factors_after = {{'I', 2}, {'G', 2}, {'P', 1}, {'W', 4}};
   w.degraded = {{'G', 1, "gnss0"}};
+  w.culled = {CulledFactor{7, "gnss0", 'G', 1, kT0, 30.5, 3, true, {{"nav/1/pose", kT0}, {"calib/gnss0/lever_arm", std::nullopt}}}};
   w.backend_ms = 1.5;
   w.newest = keyframe(1, kT0, {1.25, -2.0, 0.125});
   w.calibration = {{"gnss0.lever_arm", {0.0, -0.07, -0.365}},
@@ -70,6 +71,8 @@ WindowRecord window1() {
   w.factors_before = {{'I', 3}, {'G', 1}, {'P', 1}, {'X', 1}, {'V', 2}};
   w.factors_after = {{'I', 3}, {'G', 0}, {'P', 1}, {'X', 1}, {'V', 0}};
   w.degraded = {{'G', 2, "gnss0"}, {'V', 2, "cam0"}};
+  w.culled = {CulledFactor{12, "cam0", 'V', 2, kT1, 14.25, 2, false, {{"feat/cam0/42", kT0}, {"nav/1/pose", kT0}, {"nav/2/pose", kT1}}},
+              CulledFactor{13, "w0", 'W', kNoKeyframe, 0, std::numeric_limits<double>::infinity(), 1, false, {}}};
   w.degenerate = {{'L', 1, "lidar0"}, {'L', 2, "lidar0"}};
   w.failed = {'V'};
   w.backend_ms = 2.25;
@@ -151,6 +154,12 @@ TEST_F(RunOutputsTest, TablesHaveTheExpectedText) {
             "0,1403715523.912000000,IG,0,0,0,0,2,2,3,2,1,1,4,4,,G:gnss0@1,,\n"
             "1,1403715524.012000001,I,0,0,2,0,3,3,1,0,1,1,0,0,X:1/1,G:gnss0@2;V:cam0@2,V,"
             "L:lidar0@1;L:lidar0@2\n");
+  EXPECT_EQ(readFile(path("run/culling.csv")),
+            "window,factor,sensor,modality,keyframe,keyframe_stamp,d2,dim,frame_degraded,blocks\n"
+            "0,7,gnss0,G,1,1403715523.912000000,30.5,3,1,nav/1/pose@1403715523.912000000 calib/gnss0/lever_arm\n"
+            "1,12,cam0,V,2,1403715524.012000001,14.25,2,0,feat/cam0/42@1403715523.912000000 "
+            "nav/1/pose@1403715523.912000000 nav/2/pose@1403715524.012000001\n"
+            "1,13,w0,W,,,inf,1,0,\n");
   EXPECT_EQ(readFile(path("run/timing.csv")),
             "window,newest_stamp,backend_ms\n"
             "0,1403715523.912000000,1.5\n"
@@ -271,7 +280,7 @@ TEST_F(RunOutputsTest, NoLeakOfTruth) {
   writeSmallRun(path("without"), std::nullopt);
   writeSmallRun(path("with"), shiftedGroundTruth());
   for (const char* name : {"trajectory.tum", "trajectory_realtime.tum", "calibration.csv",
-                           "topology.csv", "timing.csv", "config.yaml"}) {
+                           "topology.csv", "culling.csv", "timing.csv", "config.yaml"}) {
     const std::string a = readFile(path(std::string("without/") + name));
     EXPECT_FALSE(a.empty()) << name;
     EXPECT_EQ(a, readFile(path(std::string("with/") + name))) << name;
@@ -338,6 +347,9 @@ TEST_F(RunOutputsTest, FilesAreOnDiskAfterEachWindow) {
   RunOutputs outputs(path("run"), smallConfig());
   outputs.addWindow(window0());
   // Streamed: a run stopped here leaves complete files.
+  EXPECT_EQ(readFile(path("run/culling.csv")),
+            "window,factor,sensor,modality,keyframe,keyframe_stamp,d2,dim,frame_degraded,blocks\n"
+            "0,7,gnss0,G,1,1403715523.912000000,30.5,3,1,nav/1/pose@1403715523.912000000 calib/gnss0/lever_arm\n");
   EXPECT_EQ(readFile(path("run/timing.csv")),
             "window,newest_stamp,backend_ms\n0,1403715523.912000000,1.5\n");
   const std::string topology = readFile(path("run/topology.csv"));

@@ -437,6 +437,13 @@ int GraphManager::cull(WindowRecord& record, double& largest_judged_d2) {
           " of '" + entry->owner + "' (modality '" + std::string(1, m) + "', keyframe " +
           std::to_string(r.keyframe) + " at t = " + formatSeconds(r.stamp) + " s, D = " +
           formatParamNumber(r.d2) + ", dim " + std::to_string(r.dim) + ")");
+    CulledFactor culled{id, entry->owner, m, r.keyframe, r.stamp, r.d2, r.dim, false, {}};
+    for (const std::string& b : entry->factor->blocks()) {
+      const BlockInfo* info = states_.info(b);
+      const auto anchor = info != nullptr && info->anchor != kNoKeyframe ? keyframes_.find(info->anchor) : std::nullopt;
+      culled.blocks.emplace_back(b, anchor ? std::optional<Timestamp>(anchor->stamp) : std::nullopt);
+    }
+    record.culled.push_back(std::move(culled));
     removeActiveFactor(id, FactorExit::kCulled);
     ++removed;
   }
@@ -467,6 +474,8 @@ int GraphManager::cull(WindowRecord& record, double& largest_judged_d2) {
           "' (modality '" + std::string(1, pair.modality) + "') on keyframe " +
           std::to_string(pair.keyframe) + " declared degraded");
   }
+  // A culled factor went with its frame when that frame is degraded (now or earlier).
+  for (CulledFactor& c : record.culled) c.frame_degraded = degraded_.count({c.keyframe, c.sensor}) != 0;
   for (const FactorResidual& r : input) {
     if (r.modality == modality::kImu || r.modality == modality::kPrior) continue;
     if (factors_.find(r.id) != nullptr) largest_judged_d2 = std::max(largest_judged_d2, r.d2);

@@ -9,6 +9,7 @@
 #include "eval/accuracy.h"
 #include "eval/trajectory.h"
 #include "output/calibration_table.h"
+#include "output/culling_table.h"
 #include "output/output_file.h"
 #include "output/process_stats.h"
 #include "output/run_summary.h"
@@ -62,6 +63,7 @@ struct RunOutputs::Impl {
         realtime(inFolder(dir, "trajectory_realtime.tum")),
         calibration(inFolder(dir, "calibration.csv")),
         topology(inFolder(dir, "topology.csv")),
+        culling(inFolder(dir, "culling.csv")),
         timing(inFolder(dir, "timing.csv")) {}
 
   void flushAll() {
@@ -69,6 +71,7 @@ struct RunOutputs::Impl {
     realtime.flush();
     calibration.flush();
     topology.flush();
+    culling.flush();
     timing.flush();
   }
 
@@ -77,6 +80,7 @@ struct RunOutputs::Impl {
     realtime.close();
     calibration.close();
     topology.close();
+    culling.close();
     timing.close();
   }
 
@@ -89,6 +93,7 @@ struct RunOutputs::Impl {
   TumStreamWriter realtime;
   CalibrationTable calibration;
   TopologyTable topology;
+  CullingTable culling;
   TimingTable timing;
 
   /// Keyframes that left the window, in the current world frame, written by finish().
@@ -114,6 +119,7 @@ void RunOutputs::addWindow(const WindowRecord& record) {
   m.realtime.write(record.newest);
   m.calibration.add(record);
   m.topology.add(record);
+  m.culling.add(record);
   m.timing.add(record);
   ++m.windows;
   m.backend_ms.push_back(record.backend_ms);

@@ -19,13 +19,14 @@ struct RunTotals {
 
 /// Writes a run's output folder (DESIGN.md, `vilog run`): trajectory.tum (each keyframe's pose
 /// as it leaves the window, then the last window's keyframes), trajectory_realtime.tum (the
-/// newest estimate of each window), calibration.csv, topology.csv, timing.csv, config.yaml and
+/// newest estimate of each window), calibration.csv, topology.csv, culling.csv (every culled
+/// factor), timing.csv, config.yaml and
 /// summary.json (ate_m, are_deg, ate_m_noalign when ground truth is given; windows,
 /// backend_ms_median, backend_ms_p99, data_duration_s, wall_s, realtime_factor, peak_rss_mb,
 /// final calibration). Times in seconds with 9 decimals. Files are streamed as the run goes, so
 /// a run stopped half way leaves valid files. Throws InputError when the folder is unwritable.
 /// The exact formats are documented where they are written: tum_stream_writer.h (both
-/// trajectories), calibration_table.h, topology_table.h, timing_table.h, run_summary.h. A pose
+/// trajectories), calibration_table.h, topology_table.h, culling_table.h, timing_table.h, run_summary.h. A pose
 /// that is not finite (or out of time order) is refused with std::runtime_error naming the
 /// keyframe and its stamp (an internal failure), and nothing of it is written.
 class RunOutputs {

@@ -1,5 +1,7 @@
 #pragma once
 #include <map>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,27 @@ struct KeyframeEstimate {
   Pose T_w_b;
 };
 
+/// One factor the policy removed in a window (a row of culling.csv): its id, owner, modality,
+/// keyframe (and that keyframe's stamp), D = ‖e‖² and dimension when it was judged, whether it
+/// went with its frame (the frame (sensor, keyframe) is degraded: the > 50 % rule) or alone,
+/// and the blocks it touched with the stamp of each block's anchor keyframe (a reprojection
+/// factor names its feature block `feat/<cam>/<track id>`, anchored at the feature's anchor
+/// keyframe, and both keyframes' nav blocks; a test maps a row to the simulator's fault list
+/// through them).
+struct CulledFactor {
+  FactorId id = 0;
+  std::string sensor;
+  Modality modality = 0;
+  KeyframeId keyframe = kNoKeyframe;
+  Timestamp stamp = 0;
+  double d2 = 0.0;
+  int dim = 0;
+  bool frame_degraded = false;
+  /// The factor's blocks, each with its anchor keyframe's stamp (nullopt: anchored at no
+  /// keyframe, or that keyframe is not in the window).
+  std::vector<std::pair<std::string, std::optional<Timestamp>>> blocks;
+};
+
 /// What the graph manager records of one solved window (DESIGN.md, graph manager): the inputs
 /// of topology.csv, timing.csv, calibration.csv and trajectory_realtime.tum.
 ///   topology          active modality letters in canonical order L, V, I, G, then others
@@ -27,6 +50,7 @@ struct KeyframeEstimate {
 ///   factors_before / factors_after  per modality letter, in the window, before and after the
 ///                     policy's culling.
 ///   degraded          the frames (modality, keyframe, sensor) declared degraded in this window.
+///   culled            every factor the policy removed in this window (CulledFactor).
 ///   degenerate        the frames their sensor flagged degenerate in this window
 ///                     (GraphAccess::flagDegenerate: poorly constrained, not inconsistent).
 ///   failed            modalities whose plugin threw in this window.
@@ -44,6 +68,7 @@ struct WindowRecord {
   std::map<Modality, int> factors_before;
   std::map<Modality, int> factors_after;
   std::vector<DegradedPair> degraded;
+  std::vector<CulledFactor> culled;
   std::vector<DegradedPair> degenerate;
   std::vector<Modality> failed;
   double backend_ms = 0.0;
