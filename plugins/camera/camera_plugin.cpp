@@ -18,6 +18,9 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 // Frames waiting for their keyframe (the IMU not initialised yet): the oldest go beyond this.
 constexpr std::size_t kMaxWaitingFrames = 4;
+// A ray disagreeing with the triangulated point by more than χ²(2, 0.999) is left out of the
+// triangulation (triangulateConsistent): a gross error (a wrong track), not the policy's test.
+constexpr double kTriangulationGate = 13.8155;
 
 std::string at(Timestamp stamp) { return "camera frame at " + formatSeconds(stamp) + " s: "; }
 
@@ -38,6 +41,7 @@ void CameraPlugin::configure(const YAML::Node& params, const PluginContext& cont
   newest_keyframe_ = kNoKeyframe;
   last_stamp_.reset();
   frames_with_features_ = 0;
+  factors_made_ = 0;
   priors_emitted_ = false;
   last_dt_s_ = options_.dt_init_s;
 }
@@ -309,8 +313,14 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
   if (track.observations.size() < 2 || context_.states == nullptr) return;
   const Pose T_b_c = currentTbc();
   std::vector<Ray> rays;
+  std::vector<Eigen::Matrix2d> sqrt_information;
   std::vector<KeyframeId> order;
-  for (const auto& [kf, obs] : track.observations) order.push_back(kf);
+  // Observations on degraded frames are never used (their factors are refused, and their rays
+  // are as wrong as the frame).
+  for (const auto& [kf, obs] : track.observations) {
+    if (!context_.graph->isDegraded(name_, kf)) order.push_back(kf);
+  }
+  if (order.size() < 2) return;
   std::sort(order.begin(), order.end(), [&](KeyframeId a, KeyframeId b) {
     return track.observations.at(a).stamp < track.observations.at(b).stamp;
   });
@@ -318,11 +328,19 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
     const std::optional<Pose> T_w_b = poseOf(kf);
     if (!T_w_b) return;
     rays.push_back(Ray{*T_w_b * T_b_c, track.observations.at(kf).observation.xy});
+    sqrt_information.push_back(track.observations.at(kf).sqrt_information);
   }
-  const std::optional<Triangulated> point = triangulate(rays, options_.min_depth_m);
-  if (!point || point->parallax_rad < options_.min_parallax_deg * kDegToRad) return;
-  const KeyframeId anchor = order.front();
-  const Eigen::Vector3d p_c = rays.front().T_w_c.inverse() * point->p_w;
+  // The point from the rays that agree (a wrong observation would put it anywhere and make the
+  // track's right ones look inconsistent); the anchor is the first of those. A wrong ray after
+  // the anchor still gets its factor (the policy judges it); one before it is dropped.
+  const std::optional<ConsistentTriangulation> consistent =
+      triangulateConsistent(rays, sqrt_information, options_.min_depth_m, kTriangulationGate);
+  if (!consistent || consistent->point.parallax_rad < options_.min_parallax_deg * kDegToRad) return;
+  const std::size_t first = static_cast<std::size_t>(
+      std::find(consistent->inlier.begin(), consistent->inlier.end(), true) - consistent->inlier.begin());
+  const KeyframeId anchor = order[first];
+  for (std::size_t k = 0; k < first; ++k) track.observations.erase(order[k]);
+  const Eigen::Vector3d p_c = rays[first].T_w_c.inverse() * consistent->point.p_w;
   if (!(p_c.z() < options_.max_depth_m)) return;
   const double lambda = 1.0 / p_c.z();
   const std::string block = featureBlock(id);
@@ -331,9 +349,7 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
   track.has_block = true;
   track.anchor = anchor;
   track.observations.at(anchor).offered = true;
-  for (KeyframeId kf : order) {
-    if (kf != anchor) addFactor(id, track, kf, batch);
-  }
+  for (std::size_t k = first + 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
 }
 
 void CameraPlugin::addFactor(std::uint64_t id, Track& track, KeyframeId j, WindowBatch& batch) {
@@ -344,6 +360,8 @@ void CameraPlugin::addFactor(std::uint64_t id, Track& track, KeyframeId j, Windo
   obs.factor = batch.add(std::make_shared<ReprojectionFactor>(
       featureBlock(id), anchor.observation, obs.observation, obs.sqrt_information,
       calibrationFor(track.anchor, j)));
+  if (!obs.made) ++factors_made_;
+  obs.made = true;
 }
 
 bool CameraPlugin::reanchor(std::uint64_t id, Track& track, MarginalizationBatch& batch) {
@@ -428,6 +446,7 @@ std::vector<ReportValue> CameraPlugin::report() const {
   out.push_back({name_ + ".extrinsic", {T.p.x(), T.p.y(), T.p.z(), T.q.x(), T.q.y(), T.q.z(), T.q.w()}});
   out.push_back({name_ + ".dt_s", {currentDt()}});
   out.push_back({name_ + ".features", {static_cast<double>(featureCount())}});
+  out.push_back({name_ + ".factors_made", {static_cast<double>(factors_made_)}});
   return out;
 }
 

@@ -30,11 +30,13 @@ namespace vilog::camera {
 /// frames carry nothing the estimator uses (the tracks' ids already link the keyframes).
 ///
 /// Features: a track seen on two or more camera keyframes of the window is triangulated from
-/// the current pose estimates (triangulate(): every ray, the parallax at least
-/// min_parallax_deg, in front of every camera by min_depth_m, nearer than max_depth_m in its
-/// anchor); then block feat/<name>/<track id> (λ = 1/Z in the anchor's camera frame) is created,
-/// anchored at its first keyframe, with one factor per later observation (belonging to that
-/// observing keyframe). Later observations add factors as they come. A factor culled by the
+/// the current pose estimates (triangulateConsistent(): the rays that agree — a wrong
+/// observation, a tracker's jump or a wrong frame, is left out — none on a degraded frame, the
+/// parallax at least min_parallax_deg, in front of every camera by min_depth_m, nearer than
+/// max_depth_m in its anchor); then block feat/<name>/<track id> (λ = 1/Z in the anchor's
+/// camera frame) is created, anchored at its first agreeing keyframe (the observations before
+/// it are dropped), with one factor per later observation, agreeing or not (belonging to that
+/// observing keyframe: the policy judges it). Later observations add factors as they come. A factor culled by the
 /// policy is not offered again; a degraded frame gets none.
 ///
 /// When a feature's anchor leaves the window it is either re-anchored or marginalised, never
@@ -50,7 +52,10 @@ namespace vilog::camera {
 /// consecutive ones (OffsetRandomWalk, dt_random_walk_sigma); a keyframe's offset leaves the
 /// window marginalised with it. With dt_mode: shared, one block calib/<name>/dt and its prior.
 /// report(): `<name>.extrinsic` [x, y, z, qx, qy, qz, qw] (T_b_c), `<name>.dt_s` (the newest
-/// camera keyframe's offset) and `<name>.features` (feature blocks in the window).
+/// camera keyframe's offset), `<name>.features` (feature blocks in the window) and
+/// `<name>.factors_made` (observations that got a reprojection factor since the start, each
+/// once: a factor re-made at re-anchoring is not counted again; the denominator of a culled
+/// share).
 class CameraPlugin final : public SensorPlugin {
  public:
   CameraPlugin();
@@ -106,6 +111,7 @@ class CameraPlugin final : public SensorPlugin {
     Eigen::Matrix2d sqrt_information = Eigen::Matrix2d::Identity();
     Timestamp stamp = 0;
     bool offered = false;       // a factor was made for it (or it is the anchor)
+    bool made = false;          // a factor was made for it once (counted in factors_made_)
     std::optional<FactorId> factor;
   };
   struct Track {
@@ -140,6 +146,7 @@ class CameraPlugin final : public SensorPlugin {
   KeyframeId newest_keyframe_ = kNoKeyframe;
   std::optional<Timestamp> last_stamp_;
   long frames_with_features_ = 0;
+  long factors_made_ = 0;
   bool priors_emitted_ = false;
   double last_dt_s_ = 0.0;  // the offset of the last camera keyframe that left
 };
