@@ -60,3 +60,10 @@ set_tests_properties(end_to_end.config_usage_lines PROPERTIES LABELS end_to_end 
 vilog_add_test(test_observability SOURCES observability_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_observability vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                  vilog_plugin_chi2)
+
+# The camera's faults against the elastic policy (issue 12): wrong frames degraded whole, single
+# jumped tracks culled one by one, few clean factors culled (urban VI 60 s, culling.csv against
+# the simulator's fault list). Not instrumented (not `unit`).
+vilog_add_test(test_camera_culling SOURCES camera_culling_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_culling vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)

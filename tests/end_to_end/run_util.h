@@ -13,6 +13,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/wait.h>
@@ -251,6 +252,70 @@ inline std::set<std::int64_t> culledGnssStamps(const std::string& log, const std
     if ((*it)[1] == sensor) stamps.insert(secondsTextToNs((*it)[2]));
   }
   return stamps;
+}
+
+// One row of a run's culling.csv (framework/src/output/culling_table.h): a factor the policy
+// removed, with the blocks it touched and, for those anchored at a keyframe, that keyframe's
+// stamp.
+struct CulledRow {
+  std::int64_t window = 0;
+  std::string sensor;
+  char modality = 0;
+  std::int64_t keyframe = -1;
+  std::int64_t keyframe_stamp_ns = 0;
+  double d2 = 0.0;
+  bool frame_degraded = false;
+  std::vector<std::pair<std::string, std::optional<std::int64_t>>> blocks;  // name, anchor stamp
+};
+inline std::vector<CulledRow> readCulling(const fs::path& p) {
+  std::vector<CulledRow> rows;
+  const std::vector<std::string> lines = readLines(p);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = splitCsv(lines[i]);
+    if (f.size() < 9) continue;
+    CulledRow r;
+    r.window = std::stoll(f[0]);
+    r.sensor = f[2];
+    r.modality = f[3].empty() ? 0 : f[3][0];
+    r.keyframe = f[4].empty() ? -1 : std::stoll(f[4]);
+    r.keyframe_stamp_ns = f[5].empty() ? 0 : secondsTextToNs(f[5]);
+    r.d2 = std::strtod(f[6].c_str(), nullptr);
+    r.frame_degraded = f[8] == "1";
+    std::stringstream ss(f.size() > 9 ? f[9] : "");
+    for (std::string b; ss >> b;) {
+      const std::size_t at = b.find('@');
+      if (at == std::string::npos) {
+        r.blocks.emplace_back(b, std::nullopt);
+      } else {
+        r.blocks.emplace_back(b.substr(0, at), secondsTextToNs(b.substr(at + 1)));
+      }
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// One row of a simulated stream's fault list (`<sensor>_faults.csv`, docs/dataset_format.md).
+struct FaultRow {
+  std::int64_t stamp_ns = 0;
+  std::string kind;
+  std::vector<std::uint64_t> ids;
+};
+inline std::vector<FaultRow> readFaults(const fs::path& p) {
+  std::vector<FaultRow> rows;
+  const std::vector<std::string> lines = readLines(p);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty() || lines[i][0] == '#' || lines[i].rfind("stamp_ns", 0) == 0) continue;
+    const std::vector<std::string> f = splitCsv(lines[i]);
+    if (f.size() < 2) continue;
+    FaultRow r;
+    r.stamp_ns = std::stoll(f[0]);
+    r.kind = f[1];
+    std::stringstream ss(f.size() > 2 ? f[2] : "");
+    for (std::string id; ss >> id;) r.ids.push_back(std::stoull(id));
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 }  // namespace vilog::e2e
