@@ -124,7 +124,10 @@ void CameraPlugin::consume(const MeasurementData& measurement) {
          formatSeconds(*last_stamp_) + " s)");
     return;
   }
-  if (frame->features.empty()) return;  // darkness: nothing seen, nothing asked
+  if (frame->features.empty()) {  // darkness: nothing seen, nothing asked
+    processPending();  // but a frame waiting for its keyframe may get it now
+    return;
+  }
   PendingFrame kept;
   kept.stamp = frame->stamp;
   kept.features.reserve(frame->features.size());
@@ -175,8 +178,16 @@ void CameraPlugin::consume(const MeasurementData& measurement) {
   processPending();
 }
 
+void CameraPlugin::onKeyframe(const KeyframeInfo& /*keyframe*/) { processPending(); }
+
 void CameraPlugin::processPending() {
-  if (context_.graph == nullptr) return;
+  // Not again from the onKeyframe() of a keyframe this very call asked for.
+  if (context_.graph == nullptr || processing_pending_) return;
+  processing_pending_ = true;
+  struct Done {
+    bool& flag;
+    ~Done() { flag = false; }
+  } done{processing_pending_};
   while (!pending_.empty()) {
     const PendingFrame& frame = pending_.front();
     const double dt0 = frame.dt0_s;

@@ -72,7 +72,13 @@ class CameraPlugin final : public SensorPlugin {
   /// pixel or velocity, outside the image, repeated ids or not undistortable are dropped (one
   /// warning a frame). An empty frame (darkness) is accepted and requests nothing.
   void consume(const MeasurementData& measurement) override;
+  /// Up to the oldest frame waiting for its keyframe (its time t_stamp + δt₀ minus 1 ns): the
+  /// IMU did not reach it when the frame came. A waiting frame asks again at every consume()
+  /// (an empty frame's too) and every onKeyframe(): in darkness or a loss no frame with
+  /// features comes, and the kernel's own keyframes (estimator.keyframe.max_interval_s) let it
+  /// through, so the windows go on (IMU only) instead of waiting for the camera to return.
   Timestamp readyUntil() const override;
+  void onKeyframe(const KeyframeInfo& keyframe) override;
   /// 1.5 × the camera keyframes' spacing (keyframe_every / rate_hz), not the frames': only
   /// every keyframe_every-th frame carries factors, and a keyframe of another sensor between two
   /// camera keyframes must not make the camera look inactive.
@@ -147,6 +153,7 @@ class CameraPlugin final : public SensorPlugin {
   std::optional<Timestamp> last_stamp_;
   long frames_with_features_ = 0;
   long factors_made_ = 0;
+  bool processing_pending_ = false;
   bool priors_emitted_ = false;
   double last_dt_s_ = 0.0;  // the offset of the last camera keyframe that left
 };
