@@ -67,3 +67,9 @@ add_dependencies(test_observability vilog_plugin_sim vilog_plugin_imu vilog_plug
 vilog_add_test(test_camera_culling SOURCES camera_culling_test.cpp LABELS end_to_end)
 add_dependencies(test_camera_culling vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
                  vilog_plugin_chi2)
+
+# The camera's darkness and loss (issue 12): V inactive in the interval (VI -> I), the estimate
+# going on, V back without a jump (urban VI 60 s). Not instrumented (not `unit`).
+vilog_add_test(test_camera_outage SOURCES camera_outage_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_outage vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
