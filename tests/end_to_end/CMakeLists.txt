@@ -70,3 +70,16 @@ add_dependencies(test_camera_time_offset vilog_plugin_sim vilog_plugin_imu vilog
 vilog_add_test(test_camera_time_offset_sweep SOURCES camera_time_offset_sweep_test.cpp LABELS long)
 add_dependencies(test_camera_time_offset_sweep vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
                  vilog_plugin_gnss vilog_plugin_chi2)
+
+# The camera's faults against the elastic policy (issue 12): wrong frames degraded whole, single
+# jumped tracks culled one by one, few clean factors culled (urban VI 60 s, culling.csv against
+# the simulator's fault list). Not instrumented (not `unit`).
+vilog_add_test(test_camera_culling SOURCES camera_culling_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_culling vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
+
+# The camera's darkness and loss (issue 12): V inactive in the interval (VI -> I), the estimate
+# going on, V back without a jump (urban VI 60 s). Not instrumented (not `unit`).
+vilog_add_test(test_camera_outage SOURCES camera_outage_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_outage vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
