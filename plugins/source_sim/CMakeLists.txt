@@ -15,7 +15,10 @@ set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/fault_setup.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_scenario.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gnss_generator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image_generator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image_renderer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/imu_generator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/landmark_patches.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lidar_generator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mav_scenario.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/moving_object.cpp
@@ -33,7 +36,7 @@ set(VILOG_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/yaml_read.cpp)
 vilog_add_plugin_objects(vilog_plugin_sim_objects
   SOURCES ${VILOG_SIM_SOURCES}
-  LIBRARIES yaml-cpp Eigen3::Eigen ${GeographicLib_LIBRARIES})
+  LIBRARIES yaml-cpp Eigen3::Eigen Threads::Threads ${GeographicLib_LIBRARIES})
 target_include_directories(vilog_plugin_sim_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${GeographicLib_INCLUDE_DIRS})
 

@@ -10,4 +10,10 @@ namespace vilog::sim {
 /// outside the region where the distortion polynomial is monotonic (normalised r² > 1.3).
 bool projectRadtan(const CameraSetup& c, const Eigen::Vector3d& p_c, Eigen::Vector2d& uv);
 
+/// The inverse of projectRadtan's distortion: the undistorted normalised coordinates (x, y) of
+/// the ray through distorted pixel uv (Newton's method on the distortion polynomial, from the
+/// distorted point). False when it does not converge to 1e-12 in the normalised plane or leaves
+/// the region projectRadtan accepts (r² > 1.3): a pixel no ray of the model reaches.
+bool unprojectRadtan(const CameraSetup& c, const Eigen::Vector2d& uv, Eigen::Vector2d& xy);
+
 }  // namespace vilog::sim

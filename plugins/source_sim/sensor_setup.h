@@ -30,8 +30,13 @@ struct ImuSetup {
   Intervals loss;
 };
 
+/// What a simulated camera emits: a KLT-like tracker's feature frames (the default), or 8-bit
+/// grayscale images ray-cast from the textured world (image_generator.h).
+enum class CameraOutput { kFeatures, kImages };
+
 /// The true model of one camera: pinhole + radial-tangential distortion (k1 k2 p1 p2 k3), the
-/// i2Nav-Robot left camera by default; a KLT-like tracker's output (feature frames).
+/// i2Nav-Robot left camera by default; a KLT-like tracker's output (feature frames) or rendered
+/// images (`output`).
 struct CameraSetup {
   std::string name;
   double rate_hz = 10.0;
@@ -48,6 +53,13 @@ struct CameraSetup {
   int redetect_cooldown = 5;        // frames before a lost landmark can be detected again
   bool noise = true;
   Intervals darkness, loss;
+  // The image mode (output = kImages); the tracker model above is the feature mode's only.
+  CameraOutput output = CameraOutput::kFeatures;
+  double exposure_noise = 2.0;  // σ of the Gaussian intensity noise, grey levels of 255
+  double dark_gain = 0.04;      // a dark frame's exposure gain on the scene (1 = a normal frame)
+  double dark_noise = 4.0;      // σ in a dark frame, grey levels (the gain is up: more noise)
+  int render_threads = 2;       // threads a frame is rendered with (the image does not depend on it)
+  int supersampling = 4;        // n × n samples a pixel inside a landmark's corner patch
 };
 
 /// The true model of one spinning LiDAR: `beams` rings spread evenly over [fov_down, fov_up],

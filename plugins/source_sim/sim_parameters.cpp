@@ -38,6 +38,13 @@ ParamSchema SimSource::parameters() const {
       ParamSpec::string("speed_profile", "urban: 't_s speed_mps' file; empty = built-in street00 (10 Hz)")
           .withDefault("\"\""),
       ParamSpec::real("start_time_s", "stamp of the scenario start (IMU clock)").withDefault("1700000000").unit("s"),
+      ParamSpec::real("start_s",
+                      "skip the scenario's first seconds: no measurement or ground truth stamped before "
+                      "start_time_s + start_s (the data is the same as without it from there on); duration_s "
+                      "stays the scenario's length, so the data covers [start_s, duration_s]")
+          .withDefault("0")
+          .range(0, 1e6)
+          .unit("s"),
       ParamSpec::boolean("noise", "false turns off every noise, bias and outlier (for tests)").withDefault("true"),
       ParamSpec::real("start_heading_deg",
                       "urban, mav: the body's forward axis at the start, from east towards north; world and "
@@ -97,7 +104,21 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::integer("max_features", "features a frame at most").withDefault(std::to_string(cam.max_features)).range(1, 100000),
            ParamSpec::real("mean_track_length", "mean KLT track length").withDefault(numberText(cam.mean_track_length)).range(1, 1e6).unit("frames"),
            ParamSpec::real("min_distance_px", "between detections").withDefault(numberText(cam.min_distance_px)).range(0, 1e4).unit("px"),
-           intervals("darkness", "frames without features"), intervals("loss", "no frames")}),
+           intervals("darkness", "frames without features (images: dark, noisy frames)"), intervals("loss", "no frames"),
+           ParamSpec::string("output", "features: a KLT tracker's feature frames; images: 8-bit grayscale frames "
+                                       "ray-cast from the textured world (truth beside the data: <camera>_image_truth.csv)")
+               .withDefault("features")
+               .oneOf({"features", "images"}),
+           ParamSpec::real("exposure_noise", "images: σ of the Gaussian intensity noise")
+               .withDefault(numberText(cam.exposure_noise))
+               .range(0, 100)
+               .unit("grey levels"),
+           ParamSpec::integer("render_threads", "images: threads a frame is rendered with (same image for any)")
+               .withDefault(std::to_string(cam.render_threads))
+               .range(1, 64),
+           ParamSpec::integer("supersampling", "images: n x n rays a pixel inside a landmark's corner patch")
+               .withDefault(std::to_string(cam.supersampling))
+               .range(1, 16)}),
       ParamSpec::map(
           "lidar", "spinning LiDAR model (rate: source.truth.<name>)",
           {ParamSpec::integer("beams", "rings").withDefault(std::to_string(lidar.beams)).range(1, 256),

@@ -9,6 +9,7 @@
 #include "camera_generator.h"
 #include "fault_setup.h"
 #include "file_scenario.h"
+#include "image_generator.h"
 #include "imu_generator.h"
 #include "lidar_generator.h"
 #include "mav_scenario.h"
@@ -92,6 +93,12 @@ void SimSource::configure(const YAML::Node& params, const PluginContext& context
   if (!(readOr<double>(params_, "speed_scale", 1.0, path) > 0.0)) throw ConfigError(path + ".speed_scale", "a factor > 0");
   start_ns_ = fromSeconds(readOr<double>(params_, "start_time_s", 1700000000.0, path));
   noise_ = readOr<bool>(params_, "noise", true, path);
+  skip_s_ = readOr<double>(params_, "start_s", 0.0, path);
+  if (!(skip_s_ >= 0.0)) throw ConfigError(path + ".start_s", "a time >= 0 s");
+  if (duration_s_ > 0.0 && skip_s_ >= duration_s_) {
+    throw ConfigError(path + ".start_s", "a time before the end of the data (duration_s " + numberText(duration_s_) + " s)");
+  }
+  begin_ns_ = start_ns_ + fromSeconds(skip_s_);
   const YAML::Node o = child(params_, "origin");
   origin_.lat_deg = readOr<double>(o, "lat_deg", origin_.lat_deg, path + ".origin");
   origin_.lon_deg = readOr<double>(o, "lon_deg", origin_.lon_deg, path + ".origin");
@@ -137,6 +144,9 @@ void SimSource::open(const SourceContext& context) {
   }
   buildScenario(context.config_dir.empty() ? config_dir_ : context.config_dir);
   const double duration = scenario_->duration_s;
+  if (skip_s_ >= duration) {
+    throw ConfigError("source.start_s", "a time before the end of the scenario (" + numberText(duration) + " s)");
+  }
   const YAML::Node truth = child(params_, "truth");
   const YAML::Node faults = child(params_, "faults");
   const CameraFaults camera_faults = readCameraFaults(child(faults, "camera"), "source.faults.camera");
@@ -200,11 +210,35 @@ void SimSource::open(const SourceContext& context) {
       if (child(t, "T_b_c")) x.T_b_c = readPoseParameter(child(t, "T_b_c"), tpath + ".T_b_c");
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
+      const std::string output = readOr<std::string>(m, "output", "features", "source.camera");
+      if (output != "features" && output != "images") {
+        throw ConfigError("source.camera.output", "features or images, not '" + output + "'");
+      }
+      x.output = output == "images" ? CameraOutput::kImages : CameraOutput::kFeatures;
+      x.exposure_noise = readOr<double>(m, "exposure_noise", x.exposure_noise, "source.camera");
+      x.render_threads = readOr<int>(m, "render_threads", x.render_threads, "source.camera");
+      x.supersampling = readOr<int>(m, "supersampling", x.supersampling, "source.camera");
+      if (!(x.exposure_noise >= 0.0 && x.exposure_noise <= 100.0)) {
+        throw ConfigError("source.camera.exposure_noise", "a noise σ in [0, 100] grey levels");
+      }
+      if (x.render_threads < 1 || x.render_threads > 64) throw ConfigError("source.camera.render_threads", "1 to 64 threads");
+      if (x.supersampling < 1 || x.supersampling > 16) throw ConfigError("source.camera.supersampling", "1 to 16 samples a side");
       cameras_.push_back(x);
-      stream.make = [this, x, duration, camera_faults] {
-        return std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_, duration,
-                                                 start_ns_, seed_, camera_faults);
-      };
+      if (x.output == CameraOutput::kImages) {
+        if (!patches_) patches_ = std::make_shared<LandmarkPatches>(scenario_->world);
+        stream.images = true;
+        auto make = [this, x, duration, camera_faults](bool render) {
+          return std::make_unique<ImageGenerator>(x, scenario_->trajectory, scenario_->world, *caster_, patches_, duration,
+                                                  start_ns_, begin_ns_, seed_, camera_faults, render);
+        };
+        stream.make = [make] { return make(true); };
+        stream.make_schedule = [make] { return make(false); };
+      } else {
+        stream.make = [this, x, duration, camera_faults] {
+          return std::make_unique<CameraGenerator>(x, scenario_->trajectory, scenario_->world, *caster_, duration,
+                                                   start_ns_, seed_, camera_faults);
+        };
+      }
     } else if (s.plugin == "lidar") {
       const YAML::Node m = child(params_, "lidar");
       LidarSetup x;
@@ -262,8 +296,12 @@ bool SimSource::next(Measurement& out) {
   Timestamp best_stamp = 0;
   for (size_t i = 0; i < streams_.size(); ++i) {
     Stream& s = streams_[i];
-    if (!s.has_pending && s.generator) {
+    while (!s.has_pending && s.generator) {
       s.has_pending = s.generator->next(s.pending);
+      if (s.has_pending && stampOf(s.pending) < begin_ns_) {  // source.start_s: cut
+        s.has_pending = false;
+        continue;
+      }
       if (!s.has_pending) {
         s.faults = s.generator->faults();
         s.finished = true;
@@ -288,7 +326,7 @@ bool SimSource::next(Measurement& out) {
 
 std::optional<std::pair<Timestamp, Timestamp>> SimSource::timeSpan() const {
   if (!scenario_) return std::nullopt;
-  return std::make_pair(start_ns_, start_ns_ + fromSeconds(scenario_->duration_s));
+  return std::make_pair(begin_ns_, start_ns_ + fromSeconds(scenario_->duration_s));
 }
 
 std::vector<GroundTruthPose> SimSource::groundTruth() const {
@@ -297,6 +335,7 @@ std::vector<GroundTruthPose> SimSource::groundTruth() const {
   const long long n = static_cast<long long>(std::floor(scenario_->duration_s * 100.0 + 1e-6));
   out.reserve(n + 1);
   for (long long k = 0; k <= n; ++k) {
+    if (start_ns_ + k * 10000000LL < begin_ns_) continue;
     GroundTruthPose g;
     g.stamp = start_ns_ + k * 10000000LL;
     g.T_w_b = scenario_->trajectory.poseAt(static_cast<double>(k) * 0.01);
@@ -327,6 +366,7 @@ void SimSource::writeExtras(const std::string& directory) const {
       << YAML::EndSeq << YAML::EndMap;
   }
   y << YAML::Key << "start_time" << YAML::Value << formatSeconds(start_ns_);
+  if (skip_s_ > 0.0) y << YAML::Key << "start_s" << YAML::Value << skip_s_;
   y << YAML::Key << "noise" << YAML::Value << noise_;
   y << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "lat_deg"
     << YAML::Value << origin_.lat_deg << YAML::Key << "lon_deg" << YAML::Value << origin_.lon_deg << YAML::Key
@@ -349,6 +389,7 @@ void SimSource::writeExtras(const std::string& directory) const {
     y << YAML::Key << "T_b_c" << YAML::Value;
     emitPose(y, x.T_b_c);
     y << YAML::Key << "dt_s" << YAML::Value << x.dt_s << YAML::Key << "rate_hz" << YAML::Value << x.rate_hz;
+    y << YAML::Key << "output" << YAML::Value << (x.output == CameraOutput::kImages ? "images" : "features");
     y << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginSeq << x.fx << x.fy << x.cx << x.cy
       << YAML::EndSeq;
     y << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq << x.k1 << x.k2 << x.p1 << x.p2
@@ -382,13 +423,22 @@ void SimSource::writeExtras(const std::string& directory) const {
   for (const Stream& s : streams_) {
     FaultLog regenerated;
     if (!s.finished) {
-      std::unique_ptr<StreamGenerator> g = s.make();
+      std::unique_ptr<StreamGenerator> g = s.make_schedule ? s.make_schedule() : s.make();
       MeasurementData m;
       while (g->next(m)) {
       }
       regenerated = g->faults();
     }
-    writeFaultFiles(directory, s.sensor, s.finished ? s.faults : regenerated, scenario_->world);
+    FaultLog log = s.finished ? s.faults : regenerated;
+    // source.start_s: the rows of the cut part go with it (track births stay: a track alive at
+    // the start was born before it).
+    log.rows.erase(std::remove_if(log.rows.begin(), log.rows.end(), [this](const FaultRow& r) { return r.stamp < begin_ns_; }),
+                   log.rows.end());
+    writeFaultFiles(directory, s.sensor, log, scenario_->world);
+    if (s.images) {  // the rendered frames' truth, from the schedule (nothing is rendered again)
+      std::unique_ptr<StreamGenerator> g = s.make_schedule();
+      writeImageTruth(directory, s.sensor, dynamic_cast<ImageGenerator&>(*g));
+    }
   }
 
   // The multipath outliers, regenerated from each GNSS stream's own seed (same as streamed).
@@ -401,6 +451,7 @@ void SimSource::writeExtras(const std::string& directory) const {
     while (g.next(m)) {
     }
     for (const auto& o : g.outliers()) {
+      if (o.stamp < begin_ns_) continue;
       csv << x.name << "," << o.stamp << "," << formatSeconds(o.stamp) << "," << o.offset_enu.x() << ","
           << o.offset_enu.y() << "," << o.offset_enu.z() << "\n";
     }

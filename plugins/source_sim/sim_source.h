@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gnss_generator.h"
+#include "landmark_patches.h"
 #include "ray_caster.h"
 #include "scenario.h"
 #include "sensor_setup.h"
@@ -26,6 +27,14 @@ namespace vilog::sim {
 /// of source.origin at 100 Hz on the IMU clock. Beside the data, writeExtras() lists every
 /// stream's faults (`<sensor>_faults.csv`, a camera's `<sensor>_tracks.csv`:
 /// docs/dataset_format.md), which the estimator never reads.
+///
+/// A camera emits feature frames or, with `source.camera.output: images`, rendered images
+/// (image_generator.h; their per-frame truth in `<camera>_image_truth.csv`). `source.start_s`
+/// skips the scenario's first seconds: no measurement of any stream and no ground-truth pose is
+/// stamped before start_time_s + start_s (what remains is the same data as without it: the
+/// streams are generated from the scenario start and cut; rendered frames before it are not
+/// rendered at all). duration_s stays the scenario's length, so the data covers
+/// [start_s, duration_s].
 class SimSource : public SourcePlugin {
  public:
   SimSource();
@@ -51,6 +60,10 @@ class SimSource : public SourcePlugin {
   struct Stream {
     std::string sensor;
     std::function<std::unique_ptr<StreamGenerator>()> make;  // a fresh generator of this stream
+    // A fresh generator of the same schedule and fault list without the costly payload (an
+    // image camera's: no rendering), for writeExtras; `make` when not set.
+    std::function<std::unique_ptr<StreamGenerator>()> make_schedule;
+    bool images = false;  // a camera in the image mode (its truth file is written beside the data)
     std::unique_ptr<StreamGenerator> generator;
     bool finished = false;
     FaultLog faults;  // the finished generator's list
@@ -66,10 +79,13 @@ class SimSource : public SourcePlugin {
   std::uint64_t seed_ = 1;
   double duration_s_ = 0.0;
   Timestamp start_ns_ = 0;
+  double skip_s_ = 0.0;    // source.start_s
+  Timestamp begin_ns_ = 0; // start_ns_ + skip_s_: no measurement and no ground truth before it
   bool noise_ = true;
   GeodeticOrigin origin_;
   std::unique_ptr<Scenario> scenario_;
   std::unique_ptr<RayCaster> caster_;
+  std::shared_ptr<const LandmarkPatches> patches_;  // built when a camera renders images
   std::vector<Stream> streams_;
   std::vector<ImuSetup> imus_;
   std::vector<CameraSetup> cameras_;

@@ -15,6 +15,13 @@ vilog_add_test(test_source_sim
 target_compile_definitions(test_source_sim PRIVATE SIM_STREAM_DUMP="$<TARGET_FILE:sim_stream_dump>")
 add_dependencies(test_source_sim sim_stream_dump)
 
+# The image mode, checked by OpenCV's corner detector (only this test includes OpenCV).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+vilog_add_test(test_sim_images
+  SOURCES sim_images_test.cpp
+  LIBRARIES vilog_plugin_sim_objects opencv_core opencv_imgproc)
+target_include_directories(test_sim_images PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
   add_executable(sim_benchmark sim_benchmark.cpp)
