@@ -113,16 +113,39 @@ double ImageRenderer::shade(const Eigen::Matrix3d& R_w_c, const Eigen::Vector3d&
   const Eigen::Vector3d n_c = R_w_c.transpose() * patch.n_w, e1_c = R_w_c.transpose() * patch.e1_w,
                         e2_c = R_w_c.transpose() * patch.e2_w, l_c = R_w_c.transpose() * (patch.p_w - o);
   const double n_dot_l = n_c.dot(l_c);
+  // (a, b) on the tangent plane of the ray at (su, sv) inside the pixel; false when parallel.
+  auto planeAt = [&](double su, double sv, double& a, double& b) {
+    const Eigen::Vector2d s = rayAt(i, j, su, sv);
+    const Eigen::Vector3d r(s.x(), s.y(), 1.0);
+    const double den = n_c.dot(r);
+    if (std::fabs(den) < 1e-12) return false;
+    const Eigen::Vector3d q = (n_dot_l / den) * r - l_c;
+    a = q.dot(e1_c);
+    b = q.dot(e2_c);
+    return true;
+  };
+  // The ray-to-plane map is projective, so the lines a = 0 and b = 0 cross the pixel only if
+  // its corners' a (or b) differ in sign: a pixel without an edge takes the smooth pattern at
+  // its centre; only edge pixels are box-filtered.
+  int a_pos = 0, b_pos = 0, corners = 0;
+  for (int c = 0; c < 4; ++c) {
+    double a, b;
+    if (!planeAt(c & 1, c >> 1, a, b)) continue;
+    a_pos += a >= 0.0;
+    b_pos += b >= 0.0;
+    ++corners;
+  }
+  if (corners == 4 && (a_pos == 0 || a_pos == 4) && (b_pos == 0 || b_pos == 4)) {
+    double a, b;
+    planeAt(0.5, 0.5, a, b);
+    return base * (1.0 + kPatternContrast * cornerPattern(a, b, patch.radius_m));
+  }
   const int n = std::max(1, setup_.supersampling);
   double sum = 0.0;
   for (int sj = 0; sj < n; ++sj) {
     for (int si = 0; si < n; ++si) {
-      const Eigen::Vector2d s = rayAt(i, j, (si + 0.5) / n, (sj + 0.5) / n);
-      const Eigen::Vector3d r(s.x(), s.y(), 1.0);
-      const double den = n_c.dot(r);
-      if (std::fabs(den) < 1e-12) continue;
-      const Eigen::Vector3d q = (n_dot_l / den) * r - l_c;
-      sum += cornerPattern(q.dot(e1_c), q.dot(e2_c), patch.radius_m);
+      double a, b;
+      if (planeAt((si + 0.5) / n, (sj + 0.5) / n, a, b)) sum += cornerPattern(a, b, patch.radius_m);
     }
   }
   return base * (1.0 + kPatternContrast * sum / (n * n));

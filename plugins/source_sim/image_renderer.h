@@ -25,10 +25,13 @@ namespace vilog::sim {
 ///    surface normal, and a ±8 % sum of three sinusoids of the 3-D hit point (wavelengths 1.7 to
 ///    4.3 m: no corners of its own); the sky is a bright gradient in elevation;
 ///  - the landmarks' corner patches (landmark_patches.h), multiplying the base by 1 ± 0.6 × the
-///    pattern. A pixel whose centre ray hits a patch is box-filtered: supersampling × supersampling
-///    rays across the pixel, each intersected with the patch's tangent plane (a decal on it), so
-///    the corner's edges are anti-aliased and the saddle point sits at the landmark's projection
-///    to well under a tenth of a pixel. Elsewhere one ray a pixel (silhouettes are aliased).
+///    pattern, painted as a decal on the patch's tangent plane: the pixel's rays are intersected
+///    with that plane (not the scene). A pixel whose centre ray hits a patch and that an edge of
+///    the corner crosses (its four corners' a or b differ in sign: the ray-to-plane map is
+///    projective, so this is exact) is box-filtered with supersampling × supersampling rays, so
+///    the corner's edges are anti-aliased and its saddle point sits at the landmark's
+///    projection; a pixel no edge crosses takes the smooth pattern at its centre. Elsewhere one
+///    ray a pixel (silhouettes are aliased).
 ///
 /// Exposure: value = 255 · gain · intensity + σ · N(0, 1), rounded and clamped to 0..255; the
 /// noise is counter-based per (seed, frame, row), so the image does not depend on the number of

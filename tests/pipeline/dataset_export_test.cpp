@@ -69,6 +69,53 @@ TEST(DatasetExport, FolderReadsBackExactlyWhatTheSimulatorYields) {
   EXPECT_EQ(live_digest.value(), replay_digest.value());
 }
 
+// Rendered images (source.camera.output: images) are the data set's `images` payload, and the
+// folder source yields them back bit for bit; the per-frame truth is written beside them and
+// copied along; source.start_s starts the data set there.
+TEST(DatasetExport, RenderedImagesGoThroughTheFolderSource) {
+  ScratchDir dir("export_images");
+  const std::string sim_config = dir.write(
+      "sim.yaml",
+      std::string("source: {plugin: sim, scenario: urban, duration_s: 31.5, start_s: 30, seed: 5, "
+                  "lidar: {beams: 4, columns: 128}, camera: {output: images}, truth: {cam0: {intrinsics: "
+                  "{fx: 120, fy: 120, cx: 79.5, cy: 59.5, width: 160, height: 120, distortion: [-0.2, 0.05, 0, 0]}}}}\n") +
+          kSensors);
+  const std::string data = (dir.path() / "data").string();
+  RunAssembly writer_run = assembleRun(sim_config, {}, data, AssemblyScope::kSourceOnly);
+  exportDataset(writer_run, data, {});
+  for (const char* file : {"cam0.images.bin", "cam0_image_truth.csv", "cam0_faults.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(data) / file)) << file;
+  }
+  const std::string folder_config =
+      dir.write("folder.yaml", "source: {plugin: folder, path: data}\n" + std::string(kSensors));
+  RunAssembly replay = assembleRun(folder_config, {}, "", AssemblyScope::kSourceOnly);
+  openSource(replay);
+  size_t images = 0;
+  Measurement m;
+  conformance::StreamDigest replay_digest;
+  while (replay.source->next(m)) {
+    if (const auto* image = std::get_if<Image>(&m.data)) {
+      EXPECT_EQ(image->width, 160);
+      EXPECT_EQ(image->data.size(), 160u * 120u);
+      ++images;
+    }
+    EXPECT_GE(stampOf(m.data), fromSeconds(1700000030.0));
+    replay_digest.add(m);
+  }
+  for (const GroundTruthPose& pose : replay.source->groundTruth()) replay_digest.add(pose);
+  EXPECT_EQ(images, 16u);  // 30.0 .. 31.5 s at 10 Hz
+
+  RunAssembly live = assembleRun(sim_config, {}, "", AssemblyScope::kSourceOnly);
+  openSource(live);
+  const conformance::StreamDigest live_digest = digestOf(live);
+  EXPECT_EQ(live_digest.count(), replay_digest.count());
+  EXPECT_EQ(live_digest.value(), replay_digest.value());
+  // A data set written from the folder source keeps the truth file (writeExtras copies it).
+  const std::string copy = (dir.path() / "copy").string();
+  replay.source->writeExtras(copy);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(copy) / "cam0_image_truth.csv"));
+}
+
 // stamp_shift_s is applied by `vilog run` between the source and the plugins: `vilog sim` writes
 // the data unshifted (the folder's data equal the live simulator's without any shift).
 TEST(DatasetExport, StampShiftsAreNotWrittenIntoTheDataSet) {
