@@ -1,5 +1,7 @@
 // Generation speed of the `sim` source: the 1200 s urban scenario with all four sensors streamed
-// (as a run consumes it), and rays per second of the indexed caster against brute force.
+// (as a run consumes it), rays per second of the indexed caster against brute force, and the
+// cost of one rendered frame (source.camera.output: images) at the i2Nav camera's 1600 × 1200
+// and EuRoC cam0's 752 × 480, against a feature-mode frame of the same camera.
 //   sim_benchmark --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -66,6 +68,39 @@ BENCHMARK(BM_Rays<true>)->Name("BM_RaysIndexed");
 BENCHMARK(BM_Rays<false>)->Name("BM_RaysBruteForce");
 // Heading 0: every box axis-aligned (the slab test without the turn), the baseline of the above.
 BENCHMARK(BM_Rays<true, true>)->Name("BM_RaysIndexedHeading0");
+
+// One camera frame after another, urban from 40 s on (driving). state.range(0): 0 = the i2Nav
+// camera (1600 × 1200, the default), 1 = EuRoC cam0 (752 × 480); range(1): render threads;
+// range(2): 1 = images, 0 = feature frames (the baseline).
+void BM_CameraFrame(benchmark::State& state) {
+  const bool euroc = state.range(0) == 1;
+  const std::string intrinsics =
+      euroc ? ", truth: {cam0: {intrinsics: {fx: 458.654, fy: 457.296, cx: 367.215, cy: 248.375, width: 752, "
+              "height: 480, distortion: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]}}}"
+            : "";
+  const std::string output = state.range(2) == 1 ? "images" : "features";
+  auto source = std::make_unique<vilog::sim::SimSource>();
+  source->configure(YAML::Load("{scenario: urban, duration_s: 1200, start_s: 40, camera: {output: " + output +
+                               ", render_threads: " + std::to_string(state.range(1)) + "}" + intrinsics + "}"),
+                    vilog::PluginContext{"source", "source", "", nullptr});
+  vilog::SourceContext context;
+  context.sensors.push_back(vilog::SensorRequest{"cam0", "camera", "", YAML::Node()});
+  source->open(context);
+  vilog::Measurement m;
+  for (auto _ : state) benchmark::DoNotOptimize(source->next(m));
+  state.counters["frames_per_s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CameraFrame)
+    ->ArgNames({"euroc", "threads", "images"})
+    ->Args({0, 1, 1})
+    ->Args({0, 2, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 2, 1})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
