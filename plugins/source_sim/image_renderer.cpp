@@ -26,8 +26,9 @@ double albedo(SurfaceKind kind) {
 
 // The smooth base of a surface: albedo, sun, low-frequency variation of the hit point.
 double baseShade(SurfaceKind kind, const Eigen::Vector3d& n, const Eigen::Vector3d& p) {
-  static const Eigen::Vector3d sun = Eigen::Vector3d(0.3, 0.5, 0.81).normalized();
-  const double lambert = 0.7 + 0.3 * std::max(0.0, n.dot(sun));
+  // A fixed sun along (0.3, 0.5, 0.81) / 0.99805 (no static object: plugins keep no globals).
+  const double n_dot_sun = (0.3 * n.x() + 0.5 * n.y() + 0.81 * n.z()) / 0.9980480950335009;
+  const double lambert = 0.7 + 0.3 * std::max(0.0, n_dot_sun);
   const double tau = 2.0 * M_PI;
   const double wave = (std::sin(tau * (0.8 * p.x() + 0.6 * p.y()) / 1.7) +
                        std::sin(tau * (-0.6 * p.x() + 0.5 * p.y() + 0.62 * p.z()) / 2.9) +
