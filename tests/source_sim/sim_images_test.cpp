@@ -130,6 +130,16 @@ TEST(SimImages, RenderedCornersLieOnFeatureModeProjectionsEuroc) {
       "mav 752x480");
 }
 
+// With the exposure noise on (σ 2 grey levels, the default) and the trigger jitter (the truth
+// follows each frame's scene time), the corners stay where the feature mode projects them.
+TEST(SimImages, RenderedCornersWithExposureNoise) {
+  expectCornersOnProjections(
+      scoreScenario(std::string("{scenario: urban, duration_s: 41, start_s: 40, camera: {output: images}, "
+                                "truth: {cam0: {dt_s: 0.015, ") + kEurocIntrinsics + "}}}",
+                    458.0),
+      "urban 752x480 with noise");
+}
+
 TEST(SimImages, RenderedCornersLieOnFeatureModeProjectionsI2nav) {
   expectCornersOnProjections(
       scoreScenario("{scenario: urban, duration_s: 40.2, start_s: 40, noise: false, camera: {output: images}, "
