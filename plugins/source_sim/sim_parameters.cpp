@@ -85,6 +85,8 @@ ParamSchema SimSource::parameters() const {
                           ParamSpec::any("T_b_c", "camera to body: {p, q: [x,y,z,w]} or {matrix}"),
                           ParamSpec::any("T_b_l", "LiDAR to body: {p, q: [x,y,z,w]} or {matrix}"),
                           ParamSpec::real("dt_s", "camera, lidar, gnss: time offset, t_true = t_stamp + dt_s").unit("s"),
+                          ParamSpec::string("output", "camera: features or images, this camera's own (default: source.camera.output)")
+                              .oneOf({"features", "images"}),
                           ParamSpec::vector("lever_arm", 3, "gnss: antenna in b").unit("m")}))
           .withDefault("{}"),
       ParamSpec::map(

@@ -32,7 +32,7 @@ void checkTruthKeys(const YAML::Node& truth, const std::string& kind, const std:
   if (!truth || !truth.IsMap()) return;
   const std::vector<std::string> allowed =
       kind == "imu"      ? std::vector<std::string>{"rate_hz"}
-      : kind == "camera" ? std::vector<std::string>{"rate_hz", "intrinsics", "T_b_c", "dt_s"}
+      : kind == "camera" ? std::vector<std::string>{"rate_hz", "intrinsics", "T_b_c", "dt_s", "output"}
       : kind == "lidar"  ? std::vector<std::string>{"rate_hz", "T_b_l", "dt_s"}
                          : std::vector<std::string>{"rate_hz", "lever_arm", "dt_s"};
   for (YAML::const_iterator it = truth.begin(); it != truth.end(); ++it) {
@@ -210,9 +210,13 @@ void SimSource::open(const SourceContext& context) {
       if (child(t, "T_b_c")) x.T_b_c = readPoseParameter(child(t, "T_b_c"), tpath + ".T_b_c");
       x.dt_s = readOr<double>(t, "dt_s", 0.0, tpath);
       x.noise = noise_;
-      const std::string output = readOr<std::string>(m, "output", "features", "source.camera");
+      // The kind's mode (source.camera.output), or this camera's own (source.truth.<name>.output).
+      const bool own_output = static_cast<bool>(child(t, "output"));
+      const std::string output = own_output ? readOr<std::string>(t, "output", "features", tpath)
+                                            : readOr<std::string>(m, "output", "features", "source.camera");
       if (output != "features" && output != "images") {
-        throw ConfigError("source.camera.output", "features or images, not '" + output + "'");
+        throw ConfigError(own_output ? tpath + ".output" : std::string("source.camera.output"),
+                          "features or images, not '" + output + "'");
       }
       x.output = output == "images" ? CameraOutput::kImages : CameraOutput::kFeatures;
       x.exposure_noise = readOr<double>(m, "exposure_noise", x.exposure_noise, "source.camera");

@@ -28,8 +28,9 @@ namespace vilog::sim {
 /// stream's faults (`<sensor>_faults.csv`, a camera's `<sensor>_tracks.csv`:
 /// docs/dataset_format.md), which the estimator never reads.
 ///
-/// A camera emits feature frames or, with `source.camera.output: images`, rendered images
-/// (image_generator.h; their per-frame truth in `<camera>_image_truth.csv`). `source.start_s`
+/// A camera emits feature frames or, with `source.camera.output: images` (or its own
+/// `source.truth.<name>.output`), rendered images (image_generator.h; their per-frame truth in
+/// `<camera>_image_truth.csv`). `source.start_s`
 /// skips the scenario's first seconds: no measurement of any stream and no ground-truth pose is
 /// stamped before start_time_s + start_s (what remains is the same data as without it: the
 /// streams are generated from the scenario start and cut; rendered frames before it are not

@@ -248,6 +248,21 @@ TEST(SimImages, SameImageForAnyThreadCountAndNoNoiseWithNoiseOff) {
   EXPECT_NEAR(sigma, 2.0, 0.3) << "the default exposure noise is 2 grey levels";
 }
 
+// source.truth.<name>.output sets one camera's mode over source.camera.output.
+TEST(SimImages, OneCameraRendersTheOtherTracks) {
+  auto source = makeSource(std::string("{scenario: urban, duration_s: 1, camera: {output: features}, truth: {cam1: {output: images, ") +
+                               kSmallCamera + "}}}",
+                           {{"cam0", "camera"}, {"cam1", "camera"}});
+  Measurement m;
+  size_t features = 0, images = 0;
+  while (source->next(m)) {
+    if (m.sensor == "cam0") features += std::holds_alternative<FeatureFrame>(m.data);
+    if (m.sensor == "cam1") images += std::holds_alternative<Image>(m.data);
+  }
+  EXPECT_EQ(features, 11u);
+  EXPECT_EQ(images, 11u);
+}
+
 TEST(SimImages, UnknownOutputIsAConfigError) {
   try {
     makeSource("{scenario: urban, duration_s: 2, camera: {output: pictures}}", {{"cam0", "camera"}});
@@ -256,6 +271,14 @@ TEST(SimImages, UnknownOutputIsAConfigError) {
     EXPECT_NE(std::string(e.what()).find("source.camera.output"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("pictures"), std::string::npos) << e.what();
   }
+  try {
+    makeSource("{scenario: urban, duration_s: 2, truth: {cam0: {output: video}}}", {{"cam0", "camera"}});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("source.truth.cam0.output"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(makeSource("{scenario: urban, duration_s: 2, truth: {lidar0: {output: images}}}", {{"lidar0", "lidar"}}),
+               ConfigError);
 }
 
 // The truth file beside the data: one row per landmark a frame shows; a landmark in two
