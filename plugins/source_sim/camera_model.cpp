@@ -22,20 +22,22 @@ bool unprojectRadtan(const CameraSetup& c, const Eigen::Vector2d& uv, Eigen::Vec
   for (int it = 0; it < 50; ++it) {
     const double x = p.x(), y = p.y();
     const double r2 = x * x + y * y;
-    if (r2 > 1.3) return false;
+    if (r2 > 10.0) return false;
     const double radial = 1.0 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
     const double dradial = c.k1 + r2 * (2.0 * c.k2 + 3.0 * r2 * c.k3);  // d radial / d r²
     const Eigen::Vector2d f(x * radial + 2.0 * c.p1 * x * y + c.p2 * (r2 + 2.0 * x * x) - target.x(),
                             y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y - target.y());
-    if (f.squaredNorm() < 1e-24) {
-      xy = p;
-      return true;
-    }
     Eigen::Matrix2d J;
     J(0, 0) = radial + 2.0 * x * x * dradial + 2.0 * c.p1 * y + 6.0 * c.p2 * x;
     J(0, 1) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
     J(1, 0) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
     J(1, 1) = radial + 2.0 * y * y * dradial + 6.0 * c.p1 * y + 2.0 * c.p2 * x;
+    if (f.squaredNorm() < 1e-24) {
+      // Past the fold (or mirrored through the centre): not the ray the model means.
+      if (radial <= 0.0 || J.determinant() <= 0.0 || J.trace() <= 0.0) return false;
+      xy = p;
+      return true;
+    }
     p -= J.partialPivLu().solve(f);
   }
   return false;

@@ -12,8 +12,12 @@ bool projectRadtan(const CameraSetup& c, const Eigen::Vector3d& p_c, Eigen::Vect
 
 /// The inverse of projectRadtan's distortion: the undistorted normalised coordinates (x, y) of
 /// the ray through distorted pixel uv (Newton's method on the distortion polynomial, from the
-/// distorted point). False when it does not converge to 1e-12 in the normalised plane or leaves
-/// the region projectRadtan accepts (r² > 1.3): a pixel no ray of the model reaches.
+/// distorted point). False when it does not converge to 1e-12 in the normalised plane, or
+/// converges where the polynomial folds (its Jacobian not orientation-preserving, or the radial
+/// factor ≤ 0: the point mirrored through the centre) or beyond r² = 10
+/// (72° off the axis): a pixel no ray of the model reaches. It reaches beyond projectRadtan's
+/// r² ≤ 1.3 where the model is still monotonic (the corners of EuRoC's cam0): an image shows
+/// the whole field of view, but the feature mode (and the image truth) has no landmark there.
 bool unprojectRadtan(const CameraSetup& c, const Eigen::Vector2d& uv, Eigen::Vector2d& xy);
 
 }  // namespace vilog::sim

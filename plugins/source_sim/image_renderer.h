@@ -35,7 +35,7 @@ namespace vilog::sim {
 ///
 /// Exposure: value = 255 · gain · intensity + σ · N(0, 1), rounded and clamped to 0..255; the
 /// noise is counter-based per (seed, frame, row), so the image does not depend on the number of
-/// threads. Pixels outside the model's valid region (r² > 1.3) are 0.
+/// threads. Pixels no ray of the model reaches (unprojectRadtan fails) are 0.
 class ImageRenderer {
  public:
   /// The World, RayCaster and LandmarkPatches must outlive the renderer.

@@ -248,6 +248,42 @@ TEST(SimImages, SameImageForAnyThreadCountAndNoNoiseWithNoiseOff) {
   EXPECT_NEAR(sigma, 2.0, 0.3) << "the default exposure noise is 2 grey levels";
 }
 
+// The renderer's rays: unprojectRadtan inverts projectRadtan and reaches every pixel of both
+// cameras; past a model's fold it refuses.
+TEST(SimCameraModel, UnprojectInvertsProjectOverTheImage) {
+  CameraSetup i2nav;
+  CameraSetup euroc;
+  euroc.width = 752, euroc.height = 480;
+  euroc.fx = 458.654, euroc.fy = 457.296, euroc.cx = 367.215, euroc.cy = 248.375;
+  euroc.k1 = -0.28340811, euroc.k2 = 0.07395907, euroc.p1 = 0.00019359, euroc.p2 = 1.76187114e-05, euroc.k3 = 0;
+  for (const CameraSetup& c : {i2nav, euroc}) {
+    size_t ok = 0, total = 0, compared = 0;
+    double worst = 0.0;
+    for (double v = -0.5; v <= c.height - 0.5; v += 7.3) {
+      for (double u = -0.5; u <= c.width - 0.5; u += 7.3) {
+        ++total;
+        Eigen::Vector2d xy, uv;
+        if (!unprojectRadtan(c, Eigen::Vector2d(u, v), xy)) continue;
+        ++ok;
+        if (xy.squaredNorm() > 1.3) continue;  // beyond projectRadtan's limit (EuRoC's corners)
+        ASSERT_TRUE(projectRadtan(c, Eigen::Vector3d(xy.x(), xy.y(), 1.0), uv));
+        worst = std::max(worst, (uv - Eigen::Vector2d(u, v)).norm());
+        ++compared;
+      }
+    }
+    EXPECT_LT(worst, 1e-8) << c.width;  // the Newton tolerance, 1e-12 normalised, × f
+    EXPECT_GT(compared, total / 2) << c.width;
+    // Both models are monotonic over their images: every pixel has its ray (no black corners).
+    EXPECT_EQ(ok, total) << c.width;
+  }
+  // A strongly barrel model folds at r² = 2/3 (r_d at most 0.544): beyond, a pixel has no ray.
+  CameraSetup fold;
+  fold.k1 = -0.5, fold.k2 = fold.p1 = fold.p2 = fold.k3 = 0.0;
+  Eigen::Vector2d xy;
+  EXPECT_TRUE(unprojectRadtan(fold, Eigen::Vector2d(fold.cx + 0.3 * fold.fx, fold.cy), xy));
+  EXPECT_FALSE(unprojectRadtan(fold, Eigen::Vector2d(fold.cx + 0.6 * fold.fx, fold.cy), xy));
+}
+
 // source.truth.<name>.output sets one camera's mode over source.camera.output.
 TEST(SimImages, OneCameraRendersTheOtherTracks) {
   auto source = makeSource(std::string("{scenario: urban, duration_s: 1, camera: {output: features}, truth: {cam1: {output: images, ") +
