@@ -83,3 +83,14 @@ add_dependencies(test_camera_culling vilog_plugin_sim vilog_plugin_imu vilog_plu
 vilog_add_test(test_camera_outage SOURCES camera_outage_test.cpp LABELS end_to_end)
 add_dependencies(test_camera_outage vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
                  vilog_plugin_chi2)
+
+# The camera-IMU extrinsic from 5 cm / 2° off on mav VI (60 s): every component found.
+vilog_add_test(test_camera_extrinsic SOURCES camera_extrinsic_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_extrinsic vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
+
+# VI on rendered images (the OpenCV tracker on the simulator's frames) against feature frames,
+# mav 60 s (label `long`: rendering takes ~6 min on 2 cores).
+vilog_add_test(test_camera_images SOURCES camera_images_test.cpp LABELS long)
+add_dependencies(test_camera_images vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
