@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "run_util.h"
+#include "offset_run.h"
 
 namespace {
 
@@ -59,15 +59,22 @@ TEST_F(VisualInertialRun, DriftWithinOnePercentCameraActiveWhileDrivingOffsetFou
   ASSERT_GT(driving, 300);
   EXPECT_EQ(vi, driving);
 
-  // The newest keyframe's offset: 15 ms true, 0 the guess. The offset bound (0.5 ms on
-  // the mean after 100 s) is for VIG over 3 seeds; here, VI over 90 s of driving, 1 ms.
-  std::string summary;
-  for (const std::string& line : readLines(run_.root / "run" / "summary.json")) summary += line;
-  const std::size_t key = summary.find("\"cam0.dt_s\": [");
-  ASSERT_NE(key, std::string::npos) << summary;
-  const double dt_s = std::stod(summary.substr(key + 14));
-  std::cout << "[ visual inertial ] cam0.dt_s " << dt_s << " s (true 0.015)\n";
-  EXPECT_NEAR(dt_s, 0.015, 0.001);
+  // The offset: 15 ms true, 0 the guess. The offset bound (0.5 ms on the mean of the
+  // per-window estimates after 100 s) is for VIG over 3 seeds; here, VI: the mean of the
+  // per-window estimates from 60 s (30 s of driving) within 1 ms. The mean, not the last
+  // window's value, which wanders by the random walk's allowance.
+  const auto dt = calibrationSeries(run_.root / "run" / "calibration.csv", "cam0.dt_s");
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [t, value] : dt) {
+    if (t < 60.0) continue;
+    sum += value;
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  std::cout << "[ visual inertial ] cam0.dt_s mean from 60 s " << sum / n << " s over " << n
+            << " windows (true 0.015)\n";
+  EXPECT_NEAR(sum / n, 0.015, 0.001);
 }
 
 }  // namespace
