@@ -2,7 +2,8 @@
 // T_b_l ~2 cm and 0.5° off, dt 0 against the true −8 ms, both estimated): the LiDAR's
 // frame-to-frame point-to-plane factors hold the IMU's drift. Urban 120 s: the 30 s static start,
 // then 90 s of driving. The bound is the issue's required LI drift, 1 % of the distance driven
-// (issue 11 asks it of the 1200 s run; the figures are in docs/benchmarks.md).
+// (issue 11 asks it of the 1200 s run; the figures are in docs/benchmarks.md), and the time
+// offset within issue 11's 0.5 ms.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -60,6 +61,20 @@ TEST_F(LidarOnlyRun, DriftWithinOnePercentAndLidarActiveWhileDriving) {
   // yet required.
   std::cout << "[ lidar only ] " << flagged << " of " << driving
             << " driving windows flag a degenerate frame\n";
+
+  // The LiDAR's time offset, found from the guess 0 (truth −8 ms): issue 11 asks within 0.5 ms.
+  // The mean of the per-window estimates over the last 30 s.
+  const auto dt = calibrationSeries(run_.root / "run" / "calibration.csv", "lidar0.dt_s");
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [t, value] : dt) {
+    if (t < 90.0) continue;
+    sum += value;
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  std::cout << "[ lidar only ] lidar0.dt_s mean from 90 s " << sum / n << " s (true -0.008)\n";
+  EXPECT_NEAR(sum / n, -0.008, 0.0005);
 }
 
 }  // namespace

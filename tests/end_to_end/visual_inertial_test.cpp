@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "offset_run.h"
+#include "run_util.h"
 
 namespace {
 
