@@ -32,3 +32,12 @@ if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
                         benchmark::benchmark vilog_compile_options)
   target_compile_definitions(camera_tracker_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
 endif()
+
+# The tracker on the simulator's rendered frames (mav in flight, EuRoC cam0's intrinsics),
+# scored against the truth file the simulator writes beside them: the sim source's classes
+# linked in from its object library, as test_sim_images does.
+vilog_add_test(test_camera_rendered
+  SOURCES feature_tracker_rendered_test.cpp rendered_sequence.cpp
+  LIBRARIES vilog_plugin_sim_objects vilog_camera_tracker vilog_camera_factor)
+target_include_directories(test_camera_rendered PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_camera_rendered SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
