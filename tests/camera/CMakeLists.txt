@@ -21,14 +21,15 @@ vilog_add_test(test_camera_tracker
 target_include_directories(test_camera_tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_camera_tracker SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-# Google Benchmark of the tracker per frame (not a ctest): build target camera_tracker_benchmark,
+# Google Benchmark of the tracker per frame on the warped graf and on rendered frames (not a ctest): build target camera_tracker_benchmark,
 # run bin/camera_tracker_benchmark --benchmark_repetitions=5.
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND VILOG_BUILD_BENCHMARKS)
-  add_executable(camera_tracker_benchmark tracker_benchmark.cpp graf_sequence.cpp)
+  add_executable(camera_tracker_benchmark tracker_benchmark.cpp graf_sequence.cpp rendered_sequence.cpp)
   target_include_directories(camera_tracker_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(camera_tracker_benchmark SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(camera_tracker_benchmark PRIVATE vilog_camera_tracker vilog_camera_factor opencv_imgcodecs
+                        vilog_plugin_sim_objects
                         benchmark::benchmark vilog_compile_options)
   target_compile_definitions(camera_tracker_benchmark PRIVATE ${VILOG_TEST_DEFINITIONS})
 endif()

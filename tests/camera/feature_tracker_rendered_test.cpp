@@ -51,6 +51,7 @@ struct SequenceRun {
   std::vector<TrackerStats> stats;
   int new_tracks = 0, other_tracks = 0;
   std::vector<double> association_px;  // first-frame distance of associated tracks
+  Eigen::Vector2d mean_offset_px = Eigen::Vector2d::Zero();  // mean of x_first − uv_first
   std::vector<double> drift_px;
   std::vector<double> flow_errors_px;
   double track_cpu_s = 0.0;
@@ -122,6 +123,7 @@ SequenceRun trackAndScore(const testing::RenderedSequence& seq) {
     previous.swap(current);
     truth_before.swap(truth_now);
   }
+  for (const auto& [id, o] : first_offset) run.mean_offset_px += o / static_cast<double>(first_offset.size());
   for (const auto& [id, x] : previous) {
     const auto o = last_offset.find(id);
     if (first_frame.at(id) > 1 || o == last_offset.end()) continue;
@@ -159,7 +161,11 @@ TEST(RenderedFrames, TracksFollowTheWrittenFlowOnMavInFlight) {
     worst_pixel = std::min(worst_pixel, pixel_share);
     continued += s.continued, above_2px += s.above_2px, hidden += s.landmark_hidden;
   }
+  double detected = 0.0, lost = 0.0;
   for (std::size_t k = 1; k < run.stats.size(); ++k) {
+    const TrackerStats& t = run.stats[k];
+    detected += t.detected;
+    lost += t.lost_klt + t.rejected_patch + t.rejected_fb + t.rejected_ransac + t.rejected_spread;
     fundamental += run.stats[k].model == TrackModel::kFundamental;
     homography += run.stats[k].model == TrackModel::kHomography;
   }
@@ -168,14 +174,16 @@ TEST(RenderedFrames, TracksFollowTheWrittenFlowOnMavInFlight) {
             << " of its tracks within 0.5 px of x_{k-1} + flow, " << worst_pixel
             << " within 0.5 px of the true pixel; " << above_2px << " of " << continued << " > 2 px; "
             << run.other_tracks << " of " << run.new_tracks << " new tracks on no landmark (other); association median "
-            << quantile(run.association_px, 0.5) << " px; " << hidden << " continued onto a hidden landmark\n"
+            << quantile(run.association_px, 0.5) << " px, mean offset ("
+            << run.mean_offset_px.x() << ", " << run.mean_offset_px.y() << ") px; " << hidden << " continued onto a hidden landmark\n"
             << "[ info ] F kept on " << fundamental << ", H on " << homography << " of " << run.stats.size() - 1
             << " frames; " << run.drift_px.size() << " tracks over all frames, drift median "
             << quantile(run.drift_px, 0.5) << " px, 90 % " << quantile(run.drift_px, 0.9) << " px, max "
             << quantile(run.drift_px, 1.0) << " px; flow error median " << quantile(run.flow_errors_px, 0.5)
             << " px, 99 % " << quantile(run.flow_errors_px, 0.99) << " px\n"
             << "[ info ] CPU: rendering " << render_cpu_s << " s, tracking " << 1000.0 * run.track_cpu_s / seq.frames.size()
-            << " ms a frame (mean)\n";
+            << " ms a frame (mean); per frame " << lost / (run.stats.size() - 1) << " tracks ended, "
+            << detected / (run.stats.size() - 1) << " started\n";
   // A 3-D scene under translation: F explains the tracks and H does not (by 0.9 × F's inliers).
   EXPECT_GE(fundamental, 9 * static_cast<int>(run.stats.size() - 1) / 10);
   // Drift: per-frame errors of up to the 0.5 px bound, independent from frame to frame, add up
