@@ -5,7 +5,7 @@
 // BM_DetectOnly (the first frame of a sequence, corners only) is the baseline in the same run.
 // BM_TrackRendered: the same on the simulator's rendered frames (rendered_sequence.h: mav in
 // flight, 30 frames from 40 s at 10 Hz, at EuRoC cam0's 752 × 480 radtan intrinsics and the
-// i2Nav camera's 1600 × 1200), rendered once before the timing (~0.15 / 0.6 s CPU a frame).
+// i2Nav camera's 1600 × 1200), rendered once before the timing.
 //   cmake --build <build> --target camera_tracker_benchmark
 //   <build>/bin/camera_tracker_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
