@@ -69,6 +69,7 @@ sensors:
     rate_hz: 1
     lever_arm: [0.02, -0.05, -0.345]   # the truth + (2, 2, 2) cm
     estimate_lever_arm: true
+    lever_arm_sigma_m: 0.02            # as well as a tape measure knows it (the guess's error)
     origin: { lat_deg: 1.3430, lon_deg: 103.6800, h_m: 15.0 }   # = source.origin
     # The courtyard flight spans 17-25 m horizontally, depending on the seed: the default 20 m of
     # track before the heading alignment (a ground vehicle's) is never reached on some seeds

@@ -80,6 +80,7 @@ sensors:
     rate_hz: 1
     lever_arm: [0.02, -0.05, -0.345]   # the truth + (2, 2, 2) cm
     estimate_lever_arm: true
+    lever_arm_sigma_m: 0.02            # as well as a tape measure knows it (the guess's error)
     # The ENU origin of the estimate: the simulator's, so that the unaligned ATE means something
     # (a real robot would say `first_fix` or its site's surveyed point).
     origin: { lat_deg: 30.528, lon_deg: 114.356, h_m: 20.0 }

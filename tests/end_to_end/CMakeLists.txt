@@ -60,6 +60,10 @@ set_tests_properties(end_to_end.config_usage_lines PROPERTIES LABELS end_to_end 
 vilog_add_test(test_observability SOURCES observability_test.cpp LABELS "unit;end_to_end")
 add_dependencies(test_observability vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
                  vilog_plugin_chi2)
+# The same over ten 1200 s noise draws (label `long`).
+vilog_add_test(test_observability_seeds SOURCES observability_seeds_test.cpp LABELS long)
+add_dependencies(test_observability_seeds vilog_plugin_sim vilog_plugin_imu vilog_plugin_gnss
+                 vilog_plugin_chi2)
 
 # The camera's time offset: a step on mav, per-keyframe offsets against one shared offset
 # (two 40 s runs). Not instrumented (not `unit`).

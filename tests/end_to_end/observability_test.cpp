@@ -1,12 +1,12 @@
-// Calibration observability (eq. 18) with the real plugins: urban IG with the GNSS lever arm
-// estimated from the suite's guess (2 cm off on every axis). The vehicle drives on the ground:
-// its rotations are about the vertical, so the lever arm's z trades against the height of every
-// pose and is held in every window; x and y trade against a shift of every position while the
-// vehicle drives straight, and are observed only across a turn. A window's own measurements
-// observe them weakly even then (scaled eigenvalues of ~0.02-0.3 where the whole turn is in
-// the window, ~1e-4 on straights: the figures are in docs/benchmarks.md), so the release is
-// checked with `hold_below: 0.01`; and with the default `hold_below` estimating the lever arm
-// does not make the IG figures worse than holding the same guess.
+// Calibration observability (eq. 18) with the real plugins: urban IG as shipped, the GNSS lever
+// arm estimated from the suite's guess (2 cm off on every axis, prior sigma 2 cm). The vehicle
+// drives on the ground: its rotations are about the vertical, so the lever arm's z trades against
+// the height of every pose and is held in every window; x and y trade against a shift of every
+// position while the vehicle drives straight, and are observed only across a turn. A window's own
+// measurements observe them weakly even then (scaled eigenvalues ~1e-3 against the 2 cm prior
+// where a turn is in the window, ~1e-4 on straights, ~3e-5 along z), so urban_ig.yaml sets
+// `hold_below: 4e-4` between them; the figures are in docs/benchmarks.md. Estimating the lever
+// arm then does not make the IG figures worse than holding the same guess.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -24,8 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace vilog::e2e;  // NOLINT: test-local helpers
-
-const std::string kGuess = " --set sensors.gnss0.lever_arm=[0.02,-0.05,-0.345]";
 
 std::string urbanIg(const std::string& sets, const fs::path& out) {
   return "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
@@ -49,12 +47,7 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly)
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability";
   fs::remove_all(root);
   std::string log;
-  ASSERT_EQ(runVilog(urbanIg(kGuess + " --set sensors.gnss0.estimate_lever_arm=true"
-                                      " --set estimator.calibration.hold_below=0.01",
-                             root / "run"),
-                     &log),
-            0)
-      << log;
+  ASSERT_EQ(runVilog(urbanIg("", root / "run"), &log), 0) << log;
   // The yaw swept over each window's span, from the estimated trajectory (one pose a keyframe).
   const std::vector<TumPose> poses = readTum(root / "run" / "trajectory.tum");
   const std::vector<double> yaw = unwrappedYaw(poses);
@@ -122,19 +115,19 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly)
             << z_released << "\n";
 }
 
-// Estimating the lever arm with the default hold does not make the figures worse than holding
-// the same guess: no window observes it as well as its prior does, so it stays at the guess.
-// (Before the square-root elimination the kernel read it as observed on straight roads too and
-// released it; it then went where the two turns' noisy fixes put it, 6 cm from the truth, and
-// ATE doubled. Released in the turns only, it goes there as well: the data does not know it
-// better than the 2 cm guess — docs/benchmarks.md.)
+// Estimating the lever arm as shipped does not make the figures worse than holding the same
+// guess. (Before the square-root elimination the kernel read it as observed on straight roads
+// too and released it; it then went where the turns' noisy fixes put it, and ATE doubled. With
+// the default prior sigma of 10 cm, released in the turns only, it also went 2-5 cm from the
+// truth: the data alone know it no better than the 2 cm guess, so the prior must say what the
+// guess is worth — docs/benchmarks.md. observability_seeds_test.cpp checks ten 1200 s runs.)
 TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_figures";
   fs::remove_all(root);
   std::string log;
-  ASSERT_EQ(runVilog(urbanIg(kGuess + " --set sensors.gnss0.estimate_lever_arm=true", root / "estimated"), &log), 0)
+  ASSERT_EQ(runVilog(urbanIg("", root / "estimated"), &log), 0) << log;
+  ASSERT_EQ(runVilog(urbanIg(" --set sensors.gnss0.estimate_lever_arm=false", root / "held"), &log), 0)
       << log;
-  ASSERT_EQ(runVilog(urbanIg(kGuess, root / "held"), &log), 0) << log;
   const YAML::Node estimated = YAML::LoadFile((root / "estimated" / "summary.json").string());
   const YAML::Node held = YAML::LoadFile((root / "held" / "summary.json").string());
   const double ate_estimated = estimated["ate_m"].as<double>();
@@ -143,12 +136,46 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
   const double are_held = held["are_deg"].as<double>();
   EXPECT_LE(ate_estimated, 1.02 * ate_held);
   EXPECT_LE(are_estimated, 1.02 * are_held);
-  // Its z never moves (held in every window), the rest may only where a window observed it.
+  // Its z is held in every window; the released directions (x and y in the turns) are
+  // eigenvectors with <= 1e-3 of z in them, so z moves by that share of their steps only.
   const YAML::Node lever = estimated["calibration"]["gnss0.lever_arm"];
   ASSERT_TRUE(lever.IsSequence());
-  EXPECT_NEAR(lever[2].as<double>(), -0.345, 1e-9);
+  EXPECT_NEAR(lever[2].as<double>(), -0.345, 1e-3);
+  // x and y did move (released in the turns).
+  EXPECT_GT(std::hypot(lever[0].as<double>() - 0.02, lever[1].as<double>() + 0.05), 1e-3);
   std::cout << "[ observab ] ATE " << ate_estimated << " m estimated, " << ate_held
             << " m held; ARE " << are_estimated << " / " << are_held << " deg\n";
+}
+
+// The MAV tilts, so every axis of its lever arm is observed in flight: estimated as shipped
+// (mav_ig.yaml) over five 150 s noise draws, the mean ATE is no larger than with the same
+// guess held, and the ARE does not change.
+TEST(CalibrationObservabilityRun, MavLeverArmEstimatedIsNoWorseThanHeld) {
+  const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_mav";
+  fs::remove_all(root);
+  constexpr int kSeeds = 5;
+  double ate_estimated = 0.0, ate_held = 0.0, are_estimated = 0.0, are_held = 0.0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    for (const bool estimate : {true, false}) {
+      const fs::path out = root / ("seed" + std::to_string(seed) + (estimate ? "_estimated" : "_held"));
+      std::string log;
+      ASSERT_EQ(runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/mav_ig.yaml" +
+                             " --set source.seed=" + std::to_string(seed) +
+                             (estimate ? "" : " --set sensors.gnss0.estimate_lever_arm=false") +
+                             " --out " + out.string(),
+                         &log),
+                0)
+          << log;
+      const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
+      (estimate ? ate_estimated : ate_held) += summary["ate_m"].as<double>() / kSeeds;
+      (estimate ? are_estimated : are_held) += summary["are_deg"].as<double>() / kSeeds;
+    }
+  }
+  EXPECT_LE(ate_estimated, ate_held);
+  EXPECT_LE(are_estimated, 1.02 * are_held);
+  std::cout << "[ observab ] mav, mean of " << kSeeds << " seeds: ATE " << ate_estimated
+            << " m estimated, " << ate_held << " m held; ARE " << are_estimated << " / "
+            << are_held << " deg\n";
 }
 
 }  // namespace
