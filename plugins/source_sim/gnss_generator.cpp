@@ -11,7 +11,8 @@ GnssGenerator::GnssGenerator(const GnssSetup& setup, const GeodeticOrigin& origi
       trajectory_(trajectory),
       duration_s_(duration_s),
       start_ns_(start_ns),
-      rng_(seed, setup.name) {}
+      rng_(seed, setup.name),
+      turn_(Eigen::AngleAxisd(setup.noise_turn_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix()) {}
 
 bool GnssGenerator::next(MeasurementData& out) {
   const Timestamp dt_ns = static_cast<Timestamp>(std::llround(setup_.dt_s * 1e9));
@@ -20,10 +21,10 @@ bool GnssGenerator::next(MeasurementData& out) {
     const double t_true = static_cast<double>(stamp + dt_ns - start_ns_) * 1e-9;
     if (t_true > duration_s_ + 1e-9) return false;
     ++k_;
-    const Eigen::Vector3d n = rng_.normal3();
+    const Eigen::Vector3d n = turn_ * rng_.normal3();
     const bool outlier = rng_.bernoulli(setup_.outlier_rate);
     const double magnitude = rng_.uniform(setup_.outlier_min_m, setup_.outlier_max_m);
-    const double azimuth = rng_.uniform(0.0, 2 * M_PI);
+    const double azimuth = rng_.uniform(0.0, 2 * M_PI) + setup_.noise_turn_rad;
     const double elevation = rng_.uniform(-20.0, 35.0) * M_PI / 180.0;
     if (t_true < 0.0) continue;
     const Pose T_w_b = trajectory_.poseAt(t_true);

@@ -42,6 +42,7 @@ class GnssGenerator : public StreamGenerator {
   double duration_s_;
   Timestamp start_ns_;
   RandomStream rng_;
+  Eigen::Matrix3d turn_;  // setup_.noise_turn_rad about up
   long long k_ = 0;
   std::vector<GnssOutlier> outliers_;
 };

@@ -90,6 +90,12 @@ struct GnssSetup {
   double outlier_min_m = 2.0, outlier_max_m = 20.0;
   bool noise = true;
   Intervals outages, loss;
+  /// The noise's and outliers' horizontal draws turned by this (rad, towards north) before they
+  /// are added in ENU: the start heading with `noise_frame: route`, 0 with `enu`. The same
+  /// distribution either way (σ is the same east and north); `route` gives every start heading
+  /// the same draws relative to the route, so that runs at different headings differ only by
+  /// what the heading itself changes.
+  double noise_turn_rad = 0.0;
 };
 
 /// The geodetic origin of the ENU world frame.

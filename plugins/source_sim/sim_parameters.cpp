@@ -139,7 +139,12 @@ ParamSchema SimSource::parameters() const {
            ParamSpec::real("outlier_rate", "share of multipath outliers").withDefault(numberText(gnss.outlier_rate)).range(0, 1),
            ParamSpec::real("outlier_min_m", "").withDefault(numberText(gnss.outlier_min_m)).range(0, 1e4).unit("m"),
            ParamSpec::real("outlier_max_m", "").withDefault(numberText(gnss.outlier_max_m)).range(0, 1e4).unit("m"),
-           intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)")}),
+           intervals("outages", "no fixes (signal blocked)"), intervals("loss", "no fixes (modality loss)"),
+           ParamSpec::string("noise_frame", "horizontal noise and outlier directions drawn in enu, or in the route's "
+                                            "frame (turned with start_heading_deg: the same draws relative to the route "
+                                            "at every heading, for comparing headings)")
+               .withDefault("enu")
+               .oneOf({"enu", "route"})}),
       // Issue #10 (faults, corridor): camera and LiDAR faults (fault_setup.cpp), the corridor.
       faultParameters(),
       ParamSpec::boolean("corridor", "urban: a straight 600 m corridor on the route, walls only, nothing else within "

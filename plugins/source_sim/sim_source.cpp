@@ -277,6 +277,9 @@ void SimSource::open(const SourceContext& context) {
       x.outlier_max_m = readOr<double>(m, "outlier_max_m", x.outlier_max_m, "source.gnss");
       x.outages = readIntervals(m, "outages", "source.gnss");
       x.loss = readIntervals(m, "loss", "source.gnss");
+      if (readOr<std::string>(m, "noise_frame", "enu", "source.gnss") == "route" && scenario_name_ != "file") {
+        x.noise_turn_rad = readOr<double>(params_, "start_heading_deg", kDefaultStartHeadingDeg, "source") * M_PI / 180.0;
+      }
       const auto lever = readOr<std::vector<double>>(t, "lever_arm", {}, tpath);
       if (!lever.empty()) {
         if (lever.size() != 3) throw ConfigError(tpath + ".lever_arm", "3 numbers");

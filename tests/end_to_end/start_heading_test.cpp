@@ -1,10 +1,17 @@
 // The IG estimator at any start heading (source.start_heading_deg turns the simulated world and
 // trajectory about the start): the static initialiser assumes nothing about the yaw, the GNSS
-// heading alignment finds it, and the accuracy holds. Urban 300 s (the 30 s static start, the
-// alignment, ~270 s of driving).
+// heading alignment finds it, and the IG goal (0.10 m / 0.3 deg over urban 1200 s) holds at
+// 0, 37, 180 and -100 deg. The GNSS noise is drawn in the route's frame
+// (`source.gnss.noise_frame: route`): the same distribution as in ENU, but the same draws
+// relative to the route at every heading, so the four runs differ only by what the heading
+// itself changes — and they must then give the same figures. (Drawn in ENU, each heading meets
+// another realisation of the noise, and the figures spread as different seeds do:
+// docs/benchmarks.md, "Start heading".)
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -17,39 +24,52 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class StartHeading : public ::testing::TestWithParam<double> {};
+struct HeadingRun {
+  double heading_deg = 0.0;
+  int status = -1;
+  std::string log;
+  YAML::Node summary;
+};
 
-TEST_P(StartHeading, UrbanIgAlignsAndHoldsItsAccuracy) {
-  const double heading = GetParam();
+HeadingRun runAtHeading(double heading_deg) {
+  HeadingRun r;
+  r.heading_deg = heading_deg;
   const fs::path out = fs::temp_directory_path() /
                        ("vilog_heading_" + std::to_string(::getpid()) + "_" +
-                        std::to_string(static_cast<int>(heading)));
+                        std::to_string(static_cast<int>(heading_deg)));
   fs::remove_all(out);
-  std::string log;
-  const int status = vilog::e2e::runVilog(
-      "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
-          " --set source.duration_s=300 --set source.start_heading_deg=" +
-          std::to_string(heading) + " --out " + out.string(),
-      &log);
-  ASSERT_EQ(status, 0) << log;
-  const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
-  const YAML::Node calibration = summary["calibration"];
-  ASSERT_EQ(calibration["gnss0.heading_aligned"][0].as<int>(), 1) << log;
-  // The alignment's yaw is the world's: within a few tenths of a degree of the start heading.
-  const double yaw_deg = calibration["gnss0.heading_yaw_deg"][0].as<double>();
-  EXPECT_NEAR(std::remainder(yaw_deg - heading, 360.0), 0.0, 0.3);
-  // The IG goal is 0.10 m / 0.3 deg over 1200 s. 300 s end before the yaw has settled, and
-  // each heading meets another realisation of the GNSS noise (drawn in ENU), so the ARE bound is
-  // looser here; the figures per heading and why they differ are in docs/benchmarks.md.
-  EXPECT_LT(summary["ate_m"].as<double>(), 0.10);
-  EXPECT_LT(summary["are_deg"].as<double>(), 0.6);
+  r.status = vilog::e2e::runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
+                                      " --set source.gnss.noise_frame=route --set source.start_heading_deg=" +
+                                      std::to_string(heading_deg) + " --out " + out.string(),
+                                  &r.log);
+  if (r.status == 0) r.summary = YAML::LoadFile((out / "summary.json").string());
   fs::remove_all(out);
+  return r;
 }
 
-INSTANTIATE_TEST_SUITE_P(Degrees, StartHeading, ::testing::Values(0.0, 37.0, 180.0, -100.0),
-                         [](const ::testing::TestParamInfo<double>& info) {
-                           const int d = static_cast<int>(info.param);
-                           return d < 0 ? "minus" + std::to_string(-d) : std::to_string(d);
-                         });
+TEST(StartHeading, UrbanIgAlignsAndHoldsItsFiguresAtEveryHeading) {
+  std::vector<HeadingRun> runs;
+  for (const double heading : {0.0, 37.0, 180.0, -100.0}) runs.push_back(runAtHeading(heading));
+  for (const HeadingRun& r : runs) {
+    SCOPED_TRACE("start heading " + std::to_string(r.heading_deg) + " deg");
+    ASSERT_EQ(r.status, 0) << r.log;
+    const YAML::Node calibration = r.summary["calibration"];
+    ASSERT_EQ(calibration["gnss0.heading_aligned"][0].as<int>(), 1) << r.log;
+    // The alignment's yaw is the world's: within a few tenths of a degree of the start heading.
+    const double yaw_deg = calibration["gnss0.heading_yaw_deg"][0].as<double>();
+    EXPECT_NEAR(std::remainder(yaw_deg - r.heading_deg, 360.0), 0.0, 0.3);
+    const double ate = r.summary["ate_m"].as<double>();
+    const double are = r.summary["are_deg"].as<double>();
+    EXPECT_LT(ate, 0.10);
+    EXPECT_LT(are, 0.3);
+    // The same figures as at 0 deg: the estimator is blind to the heading.
+    const double ate0 = runs.front().summary["ate_m"].as<double>();
+    const double are0 = runs.front().summary["are_deg"].as<double>();
+    EXPECT_NEAR(ate, ate0, 0.01 * ate0);
+    EXPECT_NEAR(are, are0, 0.005);
+    std::cout << "[ heading  ] " << r.heading_deg << " deg: ATE " << ate << " m, ARE " << are
+              << " deg, aligned yaw " << yaw_deg << " deg\n";
+  }
+}
 
 }  // namespace

@@ -224,6 +224,46 @@ TEST(SimGnss, FixAtTruthMinusLeverArmLiesOnTrajectory) {
   EXPECT_EQ(n, 60u);
 }
 
+// gnss.noise_frame: route draws the horizontal noise (and the outliers' azimuths) in the route's
+// frame: at any start heading the fix errors are those at 0 deg turned by the heading; in enu
+// (the default) they are the same draws in ENU, whatever the heading.
+TEST(SimGnss, RouteNoiseFrameTurnsTheDrawsWithTheStartHeading) {
+  auto errors = [](double heading_deg, const std::string& frame) {
+    auto source = makeSource("{scenario: urban, duration_s: 120, start_heading_deg: " + std::to_string(heading_deg) +
+                                 ", gnss: {noise_frame: " + frame + "}, truth: {gnss0: {rate_hz: 10}}}",
+                             {{"gnss0", "gnss"}});
+    GeographicLib::LocalCartesian enu(30.528, 114.356, 20.0);
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& m : drain(*source)) {
+      const auto& f = std::get<GnssFix>(m.data);
+      Eigen::Vector3d p;
+      enu.Forward(f.lat_deg, f.lon_deg, f.h_m, p.x(), p.y(), p.z());
+      const Pose T = source->scenario().trajectory.poseAt(rel(*source, f.stamp));
+      out.push_back(p - T.q * Eigen::Vector3d(0, -0.07, -0.365) - T.p);
+    }
+    return out;
+  };
+  const auto level = errors(0.0, "enu");
+  ASSERT_GT(level.size(), 1000u);
+  const auto turned = errors(90.0, "route");
+  const auto enu_turned = errors(90.0, "enu");
+  ASSERT_EQ(turned.size(), level.size());
+  ASSERT_EQ(enu_turned.size(), level.size());
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  double route_worst = 0.0, enu_worst = 0.0, turned_apart = 0.0;
+  int outliers = 0;
+  for (std::size_t i = 0; i < level.size(); ++i) {
+    if (level[i].norm() > 1.0) ++outliers;  // a multipath outlier (2-20 m), turned as well
+    route_worst = std::max(route_worst, (turned[i] - Rz * level[i]).norm());
+    enu_worst = std::max(enu_worst, (enu_turned[i] - level[i]).norm());
+    turned_apart = std::max(turned_apart, (turned[i] - level[i]).norm());
+  }
+  EXPECT_GT(outliers, 0);
+  EXPECT_LT(route_worst, 1e-6);
+  EXPECT_LT(enu_worst, 1e-6);
+  EXPECT_GT(turned_apart, 0.05) << "the route frame must turn the draws";
+}
+
 TEST(SimGnss, MultipathOutlierShareIsAboutOnePercent) {
   auto source = makeSource("{scenario: urban, duration_s: 1200, truth: {gnss0: {rate_hz: 10}}, gnss: {outages: [[100, 130]]}}",
                            {{"gnss0", "gnss"}});
