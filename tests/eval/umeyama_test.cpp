@@ -137,6 +137,36 @@ TEST(AlignTrajectory, MovesWholePosesOntoTheGroundTruth) {
   EXPECT_THROW(alignTrajectory(short_est, gt, Alignment::kSe3), InputError);
 }
 
+// A rotation about the trajectory's own line is fixed only by the points' distances from that
+// line: 300 m of straight road with 2 cm of estimate noise leaves it free by degrees (ARE after
+// alignment then measures the alignment), an L-shaped route of the same length pins it to
+// thousandths of a degree.
+TEST(AlignmentAxisSigma, IsLargeOnOneStraightAndSmallWithATurn) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  auto poses = [&](bool turn) {
+    PoseMatrices gt, est;
+    for (int i = 0; i < 300; ++i) {
+      Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+      T.topRightCorner<3, 1>() = (!turn || i < 150) ? Eigen::Vector3d(i, 0.0, 0.01 * std::sin(0.3 * i))
+                                                    : Eigen::Vector3d(150.0, i - 150.0, 0.0);
+      gt.push_back(T);
+      T.topRightCorner<3, 1>() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      est.push_back(T);
+    }
+    alignPoses(est, gt, Alignment::kSe3);
+    return alignmentAxisSigmaDeg(est, gt);
+  };
+  const double straight = poses(false);
+  const double with_turn = poses(true);
+  EXPECT_GT(straight, 1.0);
+  EXPECT_LT(with_turn, 0.01);
+  // Exactly on a line: nothing fixes it.
+  PoseMatrices line(10, Eigen::Matrix4d::Identity());
+  for (int i = 0; i < 10; ++i) line[i](0, 3) = i;
+  EXPECT_TRUE(std::isinf(alignmentAxisSigmaDeg(line, line)));
+}
+
 TEST(Sim3Transform, ScalesThenMovesAsEvo) {
   Sim3Transform T;
   T.R = someRotation();

@@ -42,6 +42,9 @@ struct EvalResult {
   std::size_t groundtruth_poses = 0;
   std::size_t matched_poses = 0;    ///< associated pairs (by stamp, or by index for KITTI)
   Sim3Transform alignment_transform;  ///< estimate → ground truth (identity when not aligned)
+  /// How well the positions fix the alignment's rotation about their principal line (deg;
+  /// alignmentAxisSigmaDeg), when aligned; 0 otherwise.
+  double alignment_axis_sigma_deg = 0.0;
   IdPairs rpe_pairs;                ///< the pairs compared, when rpe
   std::vector<double> errors;       ///< one error value per matched pose (APE) or pair (RPE)
   ErrorStatistics stats;

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
@@ -115,6 +116,29 @@ Sim3Transform alignPoses(PoseMatrices& estimate, const PoseMatrices& groundtruth
   const Sim3Transform T = umeyamaAlignment(src, dst, alignment == Alignment::kSim3);
   for (Eigen::Matrix4d& pose : estimate) pose = T.apply(pose);
   return T;
+}
+
+double alignmentAxisSigmaDeg(const PoseMatrices& aligned_estimate, const PoseMatrices& groundtruth) {
+  checkSameLength(aligned_estimate.size(), groundtruth.size());
+  const std::size_t n = groundtruth.size();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Matrix4d& T : groundtruth) mean += T.topRightCorner<3, 1>();
+  mean /= static_cast<double>(n);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  double squared_error = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = groundtruth[i].topRightCorner<3, 1>() - mean;
+    scatter += d * d.transpose();
+    squared_error +=
+        (aligned_estimate[i].topRightCorner<3, 1>() - groundtruth[i].topRightCorner<3, 1>()).squaredNorm();
+  }
+  // Σ r² about the principal line = the scatter's two smaller eigenvalues.
+  const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
+  const double across = std::max(0.0, eigenvalues[0]) + std::max(0.0, eigenvalues[1]);
+  const double e_rms = std::sqrt(squared_error / static_cast<double>(n));
+  if (!(across > 0.0)) return std::numeric_limits<double>::infinity();
+  return e_rms / std::sqrt(across) * 180.0 / M_PI;
 }
 
 }  // namespace vilog::eval

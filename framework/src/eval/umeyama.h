@@ -39,6 +39,16 @@ std::string alignmentName(Alignment alignment);
 Sim3Transform umeyamaAlignment(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
                                bool with_scale);
 
+/// How well the matched positions fix an alignment's rotation about their own principal line:
+/// a rotation δθ about that line moves a point at distance r from it by r·δθ, so with the
+/// aligned estimate's positions off the ground truth's by e_rms, the least-squares rotation is
+/// known to about e_rms / sqrt(Σ r²) (rad). On a trajectory that never leaves one straight the
+/// points' distances are their noise, and this reaches degrees: the rotation errors after
+/// alignment then measure the alignment, not the estimate. Returns the value in degrees
+/// (infinity when the points lie exactly on a line); both sets associated pose by pose, the
+/// estimate already aligned.
+double alignmentAxisSigmaDeg(const PoseMatrices& aligned_estimate, const PoseMatrices& groundtruth);
+
 /// Aligns `estimate` (already associated pose by pose with `groundtruth`) onto the ground truth
 /// using all matched positions (evo's n_to_align = -1), in place, and returns the transform used
 /// (the identity for kNone). Throws vilog::InputError as umeyamaAlignment does, or when the two
