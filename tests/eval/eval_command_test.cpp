@@ -205,6 +205,9 @@ TEST(ComputeAccuracy, MatchesEvoOnV102) {
   EXPECT_NEAR(m.ate_m, kV102AteSe3, 1e-6 * kV102AteSe3);
   EXPECT_NEAR(m.ate_m_noalign, kV102AteNone, 1e-6 * kV102AteNone);
   EXPECT_NEAR(m.are_deg, kV102AreSe3, 1e-6 * kV102AreSe3);
+  // A flight around a room: the alignment's rotation is known far better than the errors.
+  EXPECT_LT(m.alignment_axis_sigma_deg, 0.25 * m.are_deg);
+  EXPECT_FALSE(alignmentRotationIsWeak(m.alignment_axis_sigma_deg, m.are_deg));
 }
 
 TEST(ComputeAccuracy, ZeroForTheTruthItself) {

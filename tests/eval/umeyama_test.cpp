@@ -161,6 +161,9 @@ TEST(AlignmentAxisSigma, IsLargeOnOneStraightAndSmallWithATurn) {
   const double with_turn = poses(true);
   EXPECT_GT(straight, 1.0);
   EXPECT_LT(with_turn, 0.01);
+  EXPECT_TRUE(alignmentRotationIsWeak(straight, 2.0));
+  EXPECT_FALSE(alignmentRotationIsWeak(with_turn, 0.2));
+  EXPECT_FALSE(alignmentRotationIsWeak(0.16, 2.7));  // uncertain, but far below the errors
   // Exactly on a line: nothing fixes it.
   PoseMatrices line(10, Eigen::Matrix4d::Identity());
   for (int i = 0; i < 10; ++i) line[i](0, 3) = i;

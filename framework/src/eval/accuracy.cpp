@@ -16,6 +16,7 @@ AccuracyMetrics computeAccuracy(const Trajectory& estimate, const Trajectory& gr
   metrics.ate_m_noalign =
       computeStatistics(computeApe(est, ref, PoseRelation::kTranslation)).rmse;
   alignTrajectory(est, ref, Alignment::kSe3);
+  metrics.alignment_axis_sigma_deg = alignmentAxisSigmaDeg(toPoseMatrices(est), toPoseMatrices(ref));
   metrics.ate_m = computeStatistics(computeApe(est, ref, PoseRelation::kTranslation)).rmse;
   metrics.are_deg =
       computeStatistics(computeApe(est, ref, PoseRelation::kRotationAngleDeg)).rmse;

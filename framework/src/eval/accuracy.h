@@ -11,6 +11,9 @@ struct AccuracyMetrics {
   double are_deg = 0.0;        ///< RMSE of the rotation angle error after SE(3) alignment, deg
   double ate_m_noalign = 0.0;  ///< RMSE of the position error as estimated (no alignment), m
   std::size_t matched = 0;     ///< associated pose pairs
+  /// How well the positions fix the alignment's rotation about their principal line, deg
+  /// (alignmentAxisSigmaDeg); alignmentRotationIsWeak() says when are_deg measures the alignment.
+  double alignment_axis_sigma_deg = 0.0;
 };
 
 /// Associates the estimate with the ground truth by time stamp (evo's rule, max. difference

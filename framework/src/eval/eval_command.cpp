@@ -13,10 +13,6 @@
 namespace vilog::eval {
 namespace {
 
-// Above this the table warns that the alignment's rotation about the trajectory's line is not
-// fixed by the positions (a tenth of a degree: the size of the rotation errors it would hide in).
-constexpr double kWeakAlignmentAxisDeg = 0.1;
-
 template <typename Parse>
 auto parseOption(Parse parse, const std::string& value, const char* key, const char* expected) {
   try {
@@ -136,7 +132,11 @@ EvalResult evaluate(const EvalOptions& options) {
   }
 
   r.alignment_transform = alignPoses(est, ref, r.alignment);
-  if (r.alignment != Alignment::kNone) r.alignment_axis_sigma_deg = alignmentAxisSigmaDeg(est, ref);
+  if (r.alignment != Alignment::kNone) {
+    r.alignment_axis_sigma_deg = alignmentAxisSigmaDeg(est, ref);
+    r.alignment_rotation_weak = alignmentRotationIsWeak(
+        r.alignment_axis_sigma_deg, computeStatistics(computeApe(est, ref, PoseRelation::kRotationAngleDeg)).rmse);
+  }
 
   if (r.rpe) {
     RpeResult rpe = computeRpe(est, ref, r.rpe_options);
@@ -177,7 +177,7 @@ void printEvalTable(const EvalOptions& options, const EvalResult& r, std::ostrea
     out << "  translation   [" << formatNumber(T.t.x(), "%.6f") << " "
         << formatNumber(T.t.y(), "%.6f") << " " << formatNumber(T.t.z(), "%.6f") << "] m\n";
     out << "  scale         " << formatNumber(T.s, "%.9f") << "\n";
-    if (r.alignment_axis_sigma_deg > kWeakAlignmentAxisDeg) {
+    if (r.alignment_rotation_weak) {
       out << "  warning       the positions lie close to one line: the alignment's rotation about it is known\n"
              "                to only ~"
           << formatNumber(r.alignment_axis_sigma_deg, "%.2g")

@@ -45,6 +45,7 @@ struct EvalResult {
   /// How well the positions fix the alignment's rotation about their principal line (deg;
   /// alignmentAxisSigmaDeg), when aligned; 0 otherwise.
   double alignment_axis_sigma_deg = 0.0;
+  bool alignment_rotation_weak = false;  ///< alignmentRotationIsWeak(): the table warns
   IdPairs rpe_pairs;                ///< the pairs compared, when rpe
   std::vector<double> errors;       ///< one error value per matched pose (APE) or pair (RPE)
   ErrorStatistics stats;

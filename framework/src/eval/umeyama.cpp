@@ -118,6 +118,10 @@ Sim3Transform alignPoses(PoseMatrices& estimate, const PoseMatrices& groundtruth
   return T;
 }
 
+bool alignmentRotationIsWeak(double axis_sigma_deg, double are_deg) {
+  return axis_sigma_deg > 0.1 && axis_sigma_deg > 0.25 * are_deg;
+}
+
 double alignmentAxisSigmaDeg(const PoseMatrices& aligned_estimate, const PoseMatrices& groundtruth) {
   checkSameLength(aligned_estimate.size(), groundtruth.size());
   const std::size_t n = groundtruth.size();

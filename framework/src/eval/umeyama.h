@@ -48,6 +48,10 @@ Sim3Transform umeyamaAlignment(const Eigen::Matrix3Xd& src, const Eigen::Matrix3
 /// (infinity when the points lie exactly on a line); both sets associated pose by pose, the
 /// estimate already aligned.
 double alignmentAxisSigmaDeg(const PoseMatrices& aligned_estimate, const PoseMatrices& groundtruth);
+/// Whether the rotation errors after alignment (RMSE `are_deg`) measure the alignment rather than
+/// the estimate: its rotation about the line is uncertain by more than a tenth of a degree and by
+/// more than a quarter of those errors. `vilog eval` and `vilog run` warn then.
+bool alignmentRotationIsWeak(double axis_sigma_deg, double are_deg);
 
 /// Aligns `estimate` (already associated pose by pose with `groundtruth`) onto the ground truth
 /// using all matched positions (evo's n_to_align = -1), in place, and returns the transform used

@@ -150,8 +150,9 @@ void RunOutputs::transformWorld(const Pose& T_new_old) {
   for (KeyframeEstimate& k : impl_->smoothed) k.T_w_b = T_new_old * k.T_w_b;
 }
 
-void RunOutputs::finish(const std::vector<KeyframeEstimate>& last_window, const RunTotals& totals,
-                        const std::optional<std::vector<GroundTruthPose>>& ground_truth) {
+std::optional<eval::AccuracyMetrics> RunOutputs::finish(const std::vector<KeyframeEstimate>& last_window,
+                                                       const RunTotals& totals,
+                                                       const std::optional<std::vector<GroundTruthPose>>& ground_truth) {
   Impl& m = *impl_;
   m.requireOpen("finish");
   m.finished = true;
@@ -190,6 +191,7 @@ void RunOutputs::finish(const std::vector<KeyframeEstimate>& last_window, const 
   OutputFile file(inFolder(m.dir, "summary.json"));
   file.append(formatSummaryJson(summary));
   file.close();
+  return summary.accuracy;
 }
 
 }  // namespace vilog::kernel

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "eval/accuracy.h"
 #include "output/window_record.h"
 #include "vilog/measurements/ground_truth.h"
 
@@ -47,8 +48,9 @@ class RunOutputs {
   /// online user had at the time.) trajectory.tum is therefore written by finish().
   void transformWorld(const Pose& T_new_old);
   /// At the end: the last window's keyframes (oldest first), the totals, and the ground truth
-  /// when the source has it (metrics only: nothing else may depend on it). Writes summary.json.
-  void finish(const std::vector<KeyframeEstimate>& last_window, const RunTotals& totals,
+  /// when the source has it (metrics only: nothing else may depend on it). Writes summary.json
+  /// and returns its accuracy figures (none without ground truth or when they failed).
+  std::optional<eval::AccuracyMetrics> finish(const std::vector<KeyframeEstimate>& last_window, const RunTotals& totals,
               const std::optional<std::vector<GroundTruthPose>>& ground_truth);
 
  private:

@@ -9,6 +9,7 @@
 #include "graph/graph_manager.h"
 #include "graph/graph_options.h"
 #include "graph/service_registry.h"
+#include "eval/umeyama.h"
 #include "output/run_outputs.h"
 #include "pipeline/stamp_shift.h"
 #include "plugin_host/plugin_call.h"
@@ -161,8 +162,15 @@ EstimatorTotals EstimatorRun::execute() {
   if (callPlugin("source", "hasGroundTruth()", [&] { return source->hasGroundTruth(); })) {
     truth = callPlugin("source", "groundTruth()", [&] { return source->groundTruth(); });
   }
-  outputs.finish(graph_->windowEstimates(), RunTotals{totals.data_duration_s, totals.wall_s},
-                 truth);
+  const std::optional<eval::AccuracyMetrics> accuracy =
+      outputs.finish(graph_->windowEstimates(), RunTotals{totals.data_duration_s, totals.wall_s}, truth);
+  if (accuracy && eval::alignmentRotationIsWeak(accuracy->alignment_axis_sigma_deg, accuracy->are_deg)) {
+    spdlog::warn(
+        "summary.json's are_deg measures the alignment, not the estimate: the trajectory stays close to one "
+        "line, so the SE(3) alignment's rotation about it is known to ~{:.2g} deg only (ate_m_noalign, or "
+        "`vilog eval --align none`, compares without it)",
+        accuracy->alignment_axis_sigma_deg);
+  }
   return totals;
 }
 
