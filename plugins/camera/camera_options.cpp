@@ -114,6 +114,25 @@ ParamSchema cameraParameters() {
           .withDefault("0.1")
           .range(0.0, 90.0)
           .unit("deg"),
+      ParamSpec::boolean("depth_prior",
+                         "when a depth_provider service is offered (a LiDAR): a new feature's "
+                         "depth is asked along its anchor ray and, when answered, initialises it "
+                         "and enters as a prior on its inverse depth with the service's sigma; "
+                         "false: triangulation only (as without the service)")
+          .withDefault("true"),
+      ParamSpec::real("depth_prior_max_gap_s",
+                      "the depth is read off the map of the anchor keyframe or of the keyframe "
+                      "nearest to it in time within this (the LiDAR's keyframes are not the "
+                      "camera's), the ray put there through the current pose estimates")
+          .withDefault("0.06")
+          .range(0.0, 1.0)
+          .unit("s"),
+      ParamSpec::string("feature_log",
+                        "a CSV file (evaluation): one line a feature as its anchor leaves the "
+                        "window: id, anchor stamp, the anchor's compensated x y, inverse depth "
+                        "then and at creation, the depth prior's Z and sigma (0 without); empty: "
+                        "none")
+          .withDefault("\"\""),
       ParamSpec::map(
           "tracker",
           "the front end for image input (Shi-Tomasi corners, pyramidal KLT, forward-backward "
@@ -230,6 +249,9 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
     throw ConfigError(joinParamKey(prefix, "max_depth_m"), "more than min_depth_m");
   }
   o.min_parallax_deg = readParam(params, "min_parallax_deg", o.min_parallax_deg, prefix);
+  o.depth_prior = readParam(params, "depth_prior", o.depth_prior, prefix);
+  o.depth_prior_max_gap_s = readParam(params, "depth_prior_max_gap_s", o.depth_prior_max_gap_s, prefix);
+  o.feature_log = readParam(params, "feature_log", o.feature_log, prefix);
   const YAML::Node tr = paramChild(params, "tracker");
   const std::string t_prefix = joinParamKey(prefix, "tracker");
   FeatureTrackerOptions& t = o.tracker;

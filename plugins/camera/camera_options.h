@@ -36,6 +36,9 @@ struct CameraOptions {
   double min_depth_m = 0.5;
   double max_depth_m = 100.0;
   double min_parallax_deg = 0.1;        // to triangulate a feature
+  bool depth_prior = true;              // LiDAR depth (depth_provider) as a prior, when offered
+  double depth_prior_max_gap_s = 0.06;  // the map asked: a keyframe this near the anchor's time
+  std::string feature_log;              // CSV of every feature as its anchor leaves ("" none)
   FeatureTrackerOptions tracker;        // the front end, for Image input
 };
 

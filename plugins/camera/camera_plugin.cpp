@@ -6,10 +6,12 @@
 #include <unordered_set>
 #include <variant>
 
+#include "depth_prior_factor.h"
 #include "offset_random_walk.h"
 #include "triangulation.h"
 #include "vilog/errors.h"
 #include "vilog/factors/extrinsic_prior.h"
+#include "vilog/param_read.h"
 #include "vilog/state_names.h"
 
 namespace vilog::camera {
@@ -44,6 +46,20 @@ void CameraPlugin::configure(const YAML::Node& params, const PluginContext& cont
   last_image_stamp_.reset();
   frames_with_features_ = 0;
   factors_made_ = 0;
+  features_made_ = 0;
+  depth_priors_made_ = 0;
+  depth_provider_.reset();
+  depth_provider_looked_up_ = false;
+  feature_log_.reset();
+  if (!options_.feature_log.empty()) {
+    feature_log_ = std::make_unique<std::ofstream>(options_.feature_log);
+    if (!*feature_log_) {
+      throw ConfigError(joinParamKey(context.config_path, "feature_log"),
+                        "a file that can be written (" + options_.feature_log + ")");
+    }
+    *feature_log_ << "id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m\n";
+    feature_log_->precision(12);
+  }
   priors_emitted_ = false;
   last_dt_s_ = options_.dt_init_s;
 }
@@ -359,6 +375,7 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
   std::sort(order.begin(), order.end(), [&](KeyframeId a, KeyframeId b) {
     return track.observations.at(a).stamp < track.observations.at(b).stamp;
   });
+  if (options_.depth_prior && depthProvider() != nullptr && tryDepthPrior(id, track, order, batch)) return;
   for (KeyframeId kf : order) {
     const std::optional<Pose> T_w_b = poseOf(kf);
     if (!T_w_b) return;
@@ -384,7 +401,83 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
   track.has_block = true;
   track.anchor = anchor;
   track.observations.at(anchor).offered = true;
+  track.lambda_made = lambda;
+  ++features_made_;
   for (std::size_t k = first + 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
+}
+
+const DepthProvider* CameraPlugin::depthProvider() {
+  // Looked up when first needed (the first feature, after every sensor initialised), once.
+  if (!depth_provider_looked_up_ && context_.services != nullptr) {
+    depth_provider_ = context_.services->get<DepthProvider>();
+    depth_provider_looked_up_ = true;
+  }
+  return depth_provider_.get();
+}
+
+bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vector<KeyframeId>& order,
+                                 WindowBatch& batch) {
+  const KeyframeId anchor = order.front();
+  const TrackObservation& a = track.observations.at(anchor);
+  const std::optional<Pose> T_w_a = poseOf(anchor);
+  if (!T_w_a) return false;
+  const Pose T_b_c = currentTbc();
+  // The anchor's ray as the factor sees it (eq. 8's compensation at the current offset).
+  const Eigen::Vector2d xy = a.observation.xy - (dtOf(anchor) - a.observation.dt0_s) * a.observation.velocity;
+  const double ray_per_z = std::sqrt(1.0 + xy.squaredNorm());
+  // The maps asked: the anchor's, then the window's keyframes nearest to its time (a LiDAR's).
+  std::vector<std::pair<Timestamp, KeyframeId>> candidates;
+  const Timestamp max_gap = fromSeconds(options_.depth_prior_max_gap_s);
+  for (const KeyframeInfo& k : context_.graph->keyframes()) {
+    const Timestamp gap = k.stamp > a.stamp ? k.stamp - a.stamp : a.stamp - k.stamp;
+    if (k.id == anchor || gap <= max_gap) candidates.emplace_back(k.id == anchor ? -1 : gap, k.id);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::optional<CameraDepth> depth;
+  for (const auto& [gap, k] : candidates) {
+    const std::optional<Pose> T_w_k = k == anchor ? T_w_a : poseOf(k);
+    if (!T_w_k) continue;
+    const BodyRay ray = cameraRayInBody(T_w_k->inverse() * *T_w_a * T_b_c, xy);
+    const std::optional<DepthEstimate> e =
+        depth_provider_->depthAlongRay(k, ray.origin_k, ray.direction_k, options_.max_depth_m * ray_per_z);
+    if (!e) continue;
+    depth = cameraDepthAlongRay(e->depth_m, e->sigma_m, xy);
+    break;
+  }
+  if (!depth || !(depth->z_m > options_.min_depth_m) || !(depth->z_m < options_.max_depth_m) ||
+      !(depth->sigma_m > 0.0) || !(depth->sigma_m <= DepthPriorFactor::kMaxRelativeSigma * depth->z_m)) {
+    return false;
+  }
+  // A later observation must agree with the point (the triangulation's gate): a wrong anchor
+  // observation (a tracker's jump) or a ray past the LiDAR's surface would be kept otherwise.
+  const Eigen::Vector3d p_w = (*T_w_a * T_b_c) * (Eigen::Vector3d(xy.x(), xy.y(), 1.0) * depth->z_m);
+  bool agreed = false;
+  for (std::size_t k = 1; k < order.size() && !agreed; ++k) {
+    const TrackObservation& o = track.observations.at(order[k]);
+    const std::optional<Pose> T_w_b = poseOf(order[k]);
+    if (!T_w_b) continue;
+    const Eigen::Vector3d p_c = (*T_w_b * T_b_c).inverse() * p_w;
+    if (!(p_c.z() > options_.min_depth_m)) continue;
+    const Eigen::Vector2d xy_k = o.observation.xy - (dtOf(order[k]) - o.observation.dt0_s) * o.observation.velocity;
+    const Eigen::Vector2d r = o.sqrt_information * (p_c.head<2>() / p_c.z() - xy_k);
+    agreed = r.squaredNorm() <= kTriangulationGate;
+  }
+  if (!agreed) return false;
+  const std::string block = featureBlock(id);
+  if (context_.states->find(block) != nullptr) return false;  // cannot happen: ids are retired once
+  const double lambda = 1.0 / depth->z_m;
+  context_.states->create(block, ManifoldKind::kEuclidean, 1, &lambda, name_, anchor);
+  track.has_block = true;
+  track.anchor = anchor;
+  track.observations.at(anchor).offered = true;
+  track.lambda_made = lambda;
+  track.prior_z_m = depth->z_m;
+  track.prior_sigma_m = depth->sigma_m;
+  ++features_made_;
+  track.depth_prior = batch.add(std::make_shared<DepthPriorFactor>(block, anchor, depth->z_m, depth->sigma_m));
+  ++depth_priors_made_;
+  for (std::size_t k = 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
+  return true;
 }
 
 void CameraPlugin::addFactor(std::uint64_t id, Track& track, KeyframeId j, WindowBatch& batch) {
@@ -429,6 +522,9 @@ bool CameraPlugin::reanchor(std::uint64_t id, Track& track, MarginalizationBatch
     if (obs.factor && context_.graph->isActive(*obs.factor)) changes.retire(*obs.factor);
     obs.factor.reset();
   }
+  // The depth prior was cast from the leaving anchor's ray: dropped, not re-expressed.
+  if (track.depth_prior && context_.graph->isActive(*track.depth_prior)) changes.retire(*track.depth_prior);
+  track.depth_prior.reset();
   *lambda = 1.0 / p_ca.z();
   batch.reanchor(featureBlock(id), new_anchor);
   track.observations.erase(leaving);
@@ -444,6 +540,14 @@ void CameraPlugin::onMarginalize(MarginalizationBatch& batch) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     Track& track = it->second;
     if (track.has_block && track.anchor == leaving) {
+      if (feature_log_) {
+        const TrackObservation& a = track.observations.at(leaving);
+        const Eigen::Vector2d xy = a.observation.xy - (dtOf(leaving) - a.observation.dt0_s) * a.observation.velocity;
+        const double* lambda = context_.states->find(featureBlock(it->first));
+        *feature_log_ << it->first << ',' << a.stamp << ',' << xy.x() << ',' << xy.y() << ','
+                      << (lambda != nullptr ? *lambda : 0.0) << ',' << track.lambda_made << ','
+                      << track.prior_z_m << ',' << track.prior_sigma_m << '\n';
+      }
       if (!reanchor(it->first, track, batch)) {
         // Marginalised with all its factors, and retired: its later observations would count
         // what the prior holds again.
@@ -482,6 +586,14 @@ std::vector<ReportValue> CameraPlugin::report() const {
   out.push_back({name_ + ".dt_s", {currentDt()}});
   out.push_back({name_ + ".features", {static_cast<double>(featureCount())}});
   out.push_back({name_ + ".factors_made", {static_cast<double>(factors_made_)}});
+  out.push_back({name_ + ".features_made", {static_cast<double>(features_made_)}});
+  std::size_t priors = 0;
+  for (const auto& [id, track] : tracks_) {
+    priors += track.has_block && track.depth_prior && context_.graph != nullptr &&
+              context_.graph->isActive(*track.depth_prior);
+  }
+  out.push_back({name_ + ".depth_priors", {static_cast<double>(priors)}});
+  out.push_back({name_ + ".depth_priors_made", {static_cast<double>(depth_priors_made_)}});
   return out;
 }
 

@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "camera_options.h"
 #include "reprojection_factor.h"
 #include "vilog/sensor_plugin.h"
+#include "vilog/services/depth_provider.h"
 
 namespace vilog::camera {
 
@@ -44,12 +46,27 @@ namespace vilog::camera {
 /// observing keyframe: the policy judges it). Later observations add factors as they come. A factor culled by the
 /// policy is not offered again; a degraded frame gets none.
 ///
+/// LiDAR depth (depth_prior, DESIGN.md services): when a `depth_provider` is offered (looked up
+/// at the first feature, after every sensor initialised), a track with two observations on
+/// non-degraded keyframes first asks it along its oldest observation's ray (compensated as the
+/// factor does, through the current T_b_c), on the map of that keyframe or, since the LiDAR's
+/// keyframes are not the camera's, of the window keyframe nearest to it in time within
+/// depth_prior_max_gap_s (the ray put there through the current pose estimates). An answer
+/// within [min_depth_m, max_depth_m], with σ_Z/Z ≤ DepthPriorFactor::kMaxRelativeSigma, whose
+/// point at least one later observation agrees with (the triangulation's gate) creates the
+/// feature anchored there, λ = 1/Z, with a DepthPriorFactor (the service's σ, along the ray to
+/// Z) and its reprojection factors, without needing parallax; anything else falls back to the
+/// triangulation below (in the same emit). With no provider, or depth_prior false, nothing of
+/// this runs: the estimate is the triangulation's alone.
+///
 /// When a feature's anchor leaves the window it is either re-anchored or marginalised, never
 /// both: re-anchored (at its oldest observation whose factor is active, λ re-expressed there
 /// from the current estimate, every factor retired and re-made from the new anchor; the leaving
 /// observation's information is dropped, not counted twice) when its track is still seen on
 /// the newest camera keyframe and two observations with active factors stay; otherwise
-/// marginalised with all its factors and retired (its track id is not used again).
+/// marginalised with all its factors and retired (its track id is not used again). A depth
+/// prior is dropped (retired) at re-anchoring (the issue allows it: it was cast from the old
+/// anchor's map, which leaves), and goes with the feature when it is marginalised.
 ///
 /// Calibration: `calib/<name>/extrinsic` (T_b_c) with its prior once (ExtrinsicPrior). The offset
 /// (when estimated) is one block calib/<name>/dt/<kf> per camera keyframe, initialised at the
@@ -60,7 +77,12 @@ namespace vilog::camera {
 /// camera keyframe's offset), `<name>.features` (feature blocks in the window) and
 /// `<name>.factors_made` (observations that got a reprojection factor since the start, each
 /// once: a factor re-made at re-anchoring is not counted again; the denominator of a culled
-/// share).
+/// share), `<name>.features_made` (feature blocks created since the start),
+/// `<name>.depth_priors` (features in the window holding an active depth prior) and
+/// `<name>.depth_priors_made` (depth priors made since the start). `feature_log` (evaluation):
+/// one CSV line a feature as its anchor leaves (before re-anchoring or marginalisation):
+///   id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m
+/// (x, y the anchor's compensated ray; the true depth follows from the simulator's track file).
 class CameraPlugin final : public SensorPlugin {
  public:
   CameraPlugin();
@@ -132,6 +154,9 @@ class CameraPlugin final : public SensorPlugin {
     bool has_block = false;
     KeyframeId anchor = kNoKeyframe;
     KeyframeId last_keyframe = kNoKeyframe;
+    std::optional<FactorId> depth_prior;  // its DepthPriorFactor, until re-anchored
+    double lambda_made = 0.0;             // λ at creation (feature_log)
+    double prior_z_m = 0.0, prior_sigma_m = 0.0;  // the depth prior's (0: none)
   };
 
   void warn(const std::string& message) const;
@@ -139,6 +164,10 @@ class CameraPlugin final : public SensorPlugin {
   void processPending();
   void registerFrame(KeyframeId kf, Timestamp kf_stamp, const PendingFrame& frame, double dt_requested);
   void tryTriangulate(std::uint64_t id, Track& track, WindowBatch& batch);
+  // The depth service's feature (depth_prior): true when it made the block.
+  bool tryDepthPrior(std::uint64_t id, Track& track, const std::vector<KeyframeId>& order,
+                     WindowBatch& batch);
+  const DepthProvider* depthProvider();
   void addFactor(std::uint64_t id, Track& track, KeyframeId j, WindowBatch& batch);
   bool reanchor(std::uint64_t id, Track& track, MarginalizationBatch& batch);
   ReprojectionFactor::Calibration calibrationFor(KeyframeId i, KeyframeId j) const;
@@ -163,6 +192,11 @@ class CameraPlugin final : public SensorPlugin {
   std::optional<Timestamp> last_image_stamp_;
   long frames_with_features_ = 0;
   long factors_made_ = 0;
+  long features_made_ = 0;
+  long depth_priors_made_ = 0;
+  std::shared_ptr<DepthProvider> depth_provider_;
+  bool depth_provider_looked_up_ = false;
+  std::unique_ptr<std::ofstream> feature_log_;
   bool processing_pending_ = false;
   bool priors_emitted_ = false;
   double last_dt_s_ = 0.0;  // the offset of the last camera keyframe that left
