@@ -121,12 +121,20 @@ ParamSchema cameraParameters() {
                          "false: triangulation only (as without the service)")
           .withDefault("true"),
       ParamSpec::real("depth_prior_max_gap_s",
-                      "the depth is read off the map of the anchor keyframe or of the keyframe "
-                      "nearest to it in time within this (the LiDAR's keyframes are not the "
-                      "camera's), the ray put there through the current pose estimates")
-          .withDefault("0.06")
+                      "the depth is read off the map of the anchor keyframe or of the keyframes "
+                      "nearest to it in time within this, nearest first (the LiDAR's keyframes "
+                      "are not the camera's: at 5 Hz each they are ~0.1 s apart), the ray put "
+                      "there through the current pose estimates")
+          .withDefault("0.15")
           .range(0.0, 1.0)
           .unit("s"),
+      ParamSpec::real("depth_prior_bearing_sigma_deg",
+                      "the anchor ray's own direction uncertainty (T_b_c's rotation guess, not "
+                      "in the service's sigma), taken into the prior's sigma on the surface met: "
+                      "Z sigma tan(incidence); 0: the service's sigma alone")
+          .withDefault("0.0")
+          .range(0.0, 10.0)
+          .unit("deg"),
       ParamSpec::string("feature_log",
                         "a CSV file (evaluation): one line a feature as its anchor leaves the "
                         "window: id, anchor stamp, the anchor's compensated x y, inverse depth "
@@ -251,6 +259,8 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
   o.min_parallax_deg = readParam(params, "min_parallax_deg", o.min_parallax_deg, prefix);
   o.depth_prior = readParam(params, "depth_prior", o.depth_prior, prefix);
   o.depth_prior_max_gap_s = readParam(params, "depth_prior_max_gap_s", o.depth_prior_max_gap_s, prefix);
+  o.depth_prior_bearing_sigma_deg =
+      readParam(params, "depth_prior_bearing_sigma_deg", o.depth_prior_bearing_sigma_deg, prefix);
   o.feature_log = readParam(params, "feature_log", o.feature_log, prefix);
   const YAML::Node tr = paramChild(params, "tracker");
   const std::string t_prefix = joinParamKey(prefix, "tracker");

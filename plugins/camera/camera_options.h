@@ -37,7 +37,8 @@ struct CameraOptions {
   double max_depth_m = 100.0;
   double min_parallax_deg = 0.1;        // to triangulate a feature
   bool depth_prior = true;              // LiDAR depth (depth_provider) as a prior, when offered
-  double depth_prior_max_gap_s = 0.06;  // the map asked: a keyframe this near the anchor's time
+  double depth_prior_max_gap_s = 0.15;  // the map asked: a keyframe this near the anchor's time
+  double depth_prior_bearing_sigma_deg = 0.0;  // the ray's direction uncertainty, into σ_Z
   std::string feature_log;              // CSV of every feature as its anchor leaves ("" none)
   FeatureTrackerOptions tracker;        // the front end, for Image input
 };

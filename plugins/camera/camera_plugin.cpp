@@ -441,7 +441,16 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
     const std::optional<DepthEstimate> e =
         depth_provider_->depthAlongRay(k, ray.origin_k, ray.direction_k, options_.max_depth_m * ray_per_z);
     if (!e) continue;
-    depth = cameraDepthAlongRay(e->depth_m, e->sigma_m, xy);
+    // The ray's own direction error δθ moves the point met on the plane by t·δθ·tan(incidence)
+    // along the ray (the service's σ knows only the map's errors).
+    double sigma_m = e->sigma_m;
+    if (options_.depth_prior_bearing_sigma_deg > 0.0) {
+      const double cos_incidence = std::max(std::abs(e->normal_k.dot(ray.direction_k)), 0.2);
+      const double tan_incidence = std::sqrt(1.0 - cos_incidence * cos_incidence) / cos_incidence;
+      const double along = e->depth_m * options_.depth_prior_bearing_sigma_deg * kDegToRad * tan_incidence;
+      sigma_m = std::sqrt(sigma_m * sigma_m + along * along);
+    }
+    depth = cameraDepthAlongRay(e->depth_m, sigma_m, xy);
     break;
   }
   if (!depth || !(depth->z_m > options_.min_depth_m) || !(depth->z_m < options_.max_depth_m) ||

@@ -54,8 +54,8 @@ namespace vilog::camera {
 /// depth_prior_max_gap_s (the ray put there through the current pose estimates). An answer
 /// within [min_depth_m, max_depth_m], with σ_Z/Z ≤ DepthPriorFactor::kMaxRelativeSigma, whose
 /// point at least one later observation agrees with (the triangulation's gate) creates the
-/// feature anchored there, λ = 1/Z, with a DepthPriorFactor (the service's σ, along the ray to
-/// Z) and its reprojection factors, without needing parallax; anything else falls back to the
+/// feature anchored there, λ = 1/Z, with a DepthPriorFactor (the service's σ, with
+/// depth_prior_bearing_sigma_deg's t·σ_θ·tan(incidence) added in quadrature, along the ray to Z) and its reprojection factors, without needing parallax; anything else falls back to the
 /// triangulation below (in the same emit). With no provider, or depth_prior false, nothing of
 /// this runs: the estimate is the triangulation's alone.
 ///
