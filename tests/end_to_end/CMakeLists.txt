@@ -98,3 +98,10 @@ add_dependencies(test_camera_extrinsic vilog_plugin_sim vilog_plugin_imu vilog_p
 vilog_add_test(test_camera_images SOURCES camera_images_test.cpp LABELS long)
 add_dependencies(test_camera_images vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
                  vilog_plugin_chi2)
+
+# LVI with the LiDAR's depth as the camera features' prior against triangulation only (urban
+# 60 s): the share of features with a prior, their depth error against the simulator's
+# landmarks, ATE and drift no worse. Not instrumented (not `unit`): three runs of a minute.
+vilog_add_test(test_camera_lidar_depth SOURCES lidar_depth_test.cpp LABELS end_to_end)
+add_dependencies(test_camera_lidar_depth vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_lidar vilog_plugin_chi2)
