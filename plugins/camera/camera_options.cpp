@@ -138,8 +138,8 @@ ParamSchema cameraParameters() {
       ParamSpec::string("feature_log",
                         "a CSV file (evaluation): one line a feature as its anchor leaves the "
                         "window: id, anchor stamp, the anchor's compensated x y, inverse depth "
-                        "then and at creation, the depth prior's Z and sigma (0 without); empty: "
-                        "none")
+                        "then and at creation, the depth prior's Z, sigma and map keyframe gap "
+                        "(0 for an anchor without one); empty: none")
           .withDefault("\"\""),
       ParamSpec::map(
           "tracker",

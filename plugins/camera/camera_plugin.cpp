@@ -57,7 +57,7 @@ void CameraPlugin::configure(const YAML::Node& params, const PluginContext& cont
       throw ConfigError(joinParamKey(context.config_path, "feature_log"),
                         "a file that can be written (" + options_.feature_log + ")");
     }
-    *feature_log_ << "id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m\n";
+    *feature_log_ << "id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m,prior_gap_s\n";
     feature_log_->precision(12);
   }
   priors_emitted_ = false;
@@ -434,6 +434,7 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
   }
   std::sort(candidates.begin(), candidates.end());
   std::optional<CameraDepth> depth;
+  double depth_gap_s = 0.0;
   for (const auto& [gap, k] : candidates) {
     const std::optional<Pose> T_w_k = k == anchor ? T_w_a : poseOf(k);
     if (!T_w_k) continue;
@@ -451,6 +452,7 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
       sigma_m = std::sqrt(sigma_m * sigma_m + along * along);
     }
     depth = cameraDepthAlongRay(e->depth_m, sigma_m, xy);
+    if (const std::optional<KeyframeInfo> info = context_.graph->keyframe(k)) depth_gap_s = toSeconds(info->stamp - a.stamp);
     break;
   }
   if (!depth || !(depth->z_m > options_.min_depth_m) || !(depth->z_m < options_.max_depth_m) ||
@@ -482,6 +484,7 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
   track.lambda_made = lambda;
   track.prior_z_m = depth->z_m;
   track.prior_sigma_m = depth->sigma_m;
+  track.prior_gap_s = depth_gap_s;
   ++features_made_;
   track.depth_prior = batch.add(std::make_shared<DepthPriorFactor>(block, anchor, depth->z_m, depth->sigma_m));
   ++depth_priors_made_;
@@ -534,6 +537,7 @@ bool CameraPlugin::reanchor(std::uint64_t id, Track& track, MarginalizationBatch
   // The depth prior was cast from the leaving anchor's ray: dropped, not re-expressed.
   if (track.depth_prior && context_.graph->isActive(*track.depth_prior)) changes.retire(*track.depth_prior);
   track.depth_prior.reset();
+  track.prior_z_m = track.prior_sigma_m = track.prior_gap_s = 0.0;  // feature_log: none at the new anchor
   *lambda = 1.0 / p_ca.z();
   batch.reanchor(featureBlock(id), new_anchor);
   track.observations.erase(leaving);
@@ -555,7 +559,7 @@ void CameraPlugin::onMarginalize(MarginalizationBatch& batch) {
         const double* lambda = context_.states->find(featureBlock(it->first));
         *feature_log_ << it->first << ',' << a.stamp << ',' << xy.x() << ',' << xy.y() << ','
                       << (lambda != nullptr ? *lambda : 0.0) << ',' << track.lambda_made << ','
-                      << track.prior_z_m << ',' << track.prior_sigma_m << '\n';
+                      << track.prior_z_m << ',' << track.prior_sigma_m << ',' << track.prior_gap_s << '\n';
       }
       if (!reanchor(it->first, track, batch)) {
         // Marginalised with all its factors, and retired: its later observations would count

@@ -81,8 +81,9 @@ namespace vilog::camera {
 /// `<name>.depth_priors` (features in the window holding an active depth prior) and
 /// `<name>.depth_priors_made` (depth priors made since the start). `feature_log` (evaluation):
 /// one CSV line a feature as its anchor leaves (before re-anchoring or marginalisation):
-///   id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m
-/// (x, y the anchor's compensated ray; the true depth follows from the simulator's track file).
+///   id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m,prior_gap_s
+/// (x, y the anchor's compensated ray; prior_gap_s the answering map's keyframe time minus the
+/// anchor's; the prior's columns 0 for an anchor without one, as after a re-anchoring; the true depth follows from the simulator's track file).
 class CameraPlugin final : public SensorPlugin {
  public:
   CameraPlugin();
@@ -157,6 +158,7 @@ class CameraPlugin final : public SensorPlugin {
     std::optional<FactorId> depth_prior;  // its DepthPriorFactor, until re-anchored
     double lambda_made = 0.0;             // λ at creation (feature_log)
     double prior_z_m = 0.0, prior_sigma_m = 0.0;  // the depth prior's (0: none)
+    double prior_gap_s = 0.0;  // the map's keyframe time minus the anchor's
   };
 
   void warn(const std::string& message) const;

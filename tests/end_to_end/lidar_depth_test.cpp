@@ -5,6 +5,7 @@
 // cam0_tracks.csv) in the anchor's true camera frame (groundtruth.tum at the anchor keyframe's
 // stamp, interpolated; urban.yaml's true T_b_c). Bounds with margin on what was measured
 // (docs/benchmarks.md, the camera's LiDAR depth): priors on >= 15 % of the features (23 %), the
+// priors within 1 % of the true depth (median; 0.3 %) and >= 90 % of them within 3 sigma (99 %), the
 // prior's features estimated within 1.5 % of their depth (median, while driving: 0.8 %) and
 // better than the triangulated ones (2.2 %), ATE and drift with the priors no worse than without
 // (0.047 against 0.064 m, 0.27 against 0.34 m), the camera active in every window.
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,12 @@ using namespace vilog::e2e;  // NOLINT: test-local helpers
 constexpr double kDrivingS = 32.0;  // the static start ends at 30 s
 
 struct DepthErrors {
-  std::vector<double> prior, triangulated;  // |Z − Z_true| / Z_true at each anchor's leaving
+  // |1/λ − Z_true| / Z_true at each anchor's leaving while driving: the features that got a
+  // depth prior (at their first anchor; later anchors too, the prior dropped) and the others.
+  std::vector<double> prior, triangulated;
+  // The priors themselves (the whole run): |Z_prior − Z_true| / Z_true, and whether within 3σ.
+  std::vector<double> prior_error;
+  int prior_within_3_sigma = 0;
 };
 
 // The true pose at `stamp_ns` (linear in position, normalised lerp in rotation: 10 ms samples).
@@ -59,18 +66,26 @@ DepthErrors depthErrors(const fs::path& log, const fs::path& data, const Eigen::
   const std::vector<TumPose> truth = readTum(data / "groundtruth.tum");
   DepthErrors out;
   const std::vector<std::string> rows = readLines(log);
+  std::set<std::uint64_t> with_prior;
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    // id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m
+    // id,anchor_stamp_ns,x,y,lambda,lambda_made,prior_z_m,prior_sigma_m,prior_gap_s
     const std::vector<std::string> f = splitCsv(rows[i]);
-    if (f.size() != 8) continue;
-    const std::int64_t stamp = std::stoll(f[1]);
-    if (nsToSeconds(stamp - truth.front().stamp_ns) < kDrivingS) continue;
-    const auto lm = landmarks.find(std::stoull(f[0]));
+    if (f.size() != 9) continue;
+    const std::uint64_t id = std::stoull(f[0]);
+    const auto lm = landmarks.find(id);
     if (lm == landmarks.end()) continue;
+    const std::int64_t stamp = std::stoll(f[1]);
     const double z_true = ((truePoseAt(truth, stamp) * T_b_c).inverse() * lm->second).z();
+    const double prior_z = std::stod(f[6]), prior_sigma = std::stod(f[7]);
+    if (prior_z > 0.0) {  // the anchor the prior was cast from
+      with_prior.insert(id);
+      out.prior_error.push_back(std::abs(prior_z - z_true) / z_true);
+      out.prior_within_3_sigma += std::abs(prior_z - z_true) <= 3.0 * prior_sigma;
+    }
+    if (nsToSeconds(stamp - truth.front().stamp_ns) < kDrivingS) continue;
     const double lambda = std::stod(f[4]);
     const double error = lambda > 0.0 ? std::abs(1.0 / lambda - z_true) / z_true : 1e9;
-    (std::stod(f[6]) > 0.0 ? out.prior : out.triangulated).push_back(error);
+    (with_prior.count(id) != 0 ? out.prior : out.triangulated).push_back(error);
   }
   return out;
 }
@@ -138,7 +153,14 @@ TEST(LidarDepthRun, PriorsOnAShareOfTheFeaturesBetterDepthsNoWorseTrajectory) {
             << "); without priors, triangulated " << 100.0 * median(e_off.triangulated) << " % ("
             << e_off.triangulated.size() << "); ATE " << ate_on << " m against " << ate_off << " m, drift at 60 s "
             << drift_on << " m against " << drift_off << " m\n";
+  const double within = e_on.prior_error.empty() ? 0.0
+                                                 : static_cast<double>(e_on.prior_within_3_sigma) / e_on.prior_error.size();
+  std::cout << "[ lidar depth ] the priors against the truth: median |error| " << 100.0 * median(e_on.prior_error)
+            << " % of the depth, " << 100.0 * within << " % within 3 sigma (" << e_on.prior_error.size() << ")\n";
   EXPECT_GE(priors, 0.15 * made);
+  ASSERT_GT(e_on.prior_error.size(), 50u);
+  EXPECT_LT(median(e_on.prior_error), 0.01);
+  EXPECT_GE(within, 0.9);
   ASSERT_GT(e_on.prior.size(), 30u);
   EXPECT_LT(median(e_on.prior), 0.015);
   EXPECT_LT(median(e_on.prior), median(e_on.triangulated));
