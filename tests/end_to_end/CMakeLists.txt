@@ -47,6 +47,10 @@ add_dependencies(test_lidar_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_
 vilog_add_test(test_lidar_extrinsic SOURCES lidar_extrinsic_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_extrinsic vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
                  vilog_plugin_chi2)
+# The LiDAR's faults (1 % spurious returns, two moving objects) against the clean run (label `long`).
+vilog_add_test(test_lidar_faults SOURCES lidar_faults_test.cpp LABELS long)
+add_dependencies(test_lidar_faults vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
+                 vilog_plugin_gnss vilog_plugin_chi2)
 # The LiDAR's time offset over 3 seeds × 4 stamp shifts, LIG urban 130 s each (label `long`).
 vilog_add_test(test_lidar_time_offset_sweep SOURCES lidar_time_offset_sweep_test.cpp LABELS long)
 add_dependencies(test_lidar_time_offset_sweep vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
