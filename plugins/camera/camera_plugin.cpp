@@ -394,16 +394,24 @@ void CameraPlugin::tryTriangulate(std::uint64_t id, Track& track, WindowBatch& b
   for (std::size_t k = 0; k < first; ++k) track.observations.erase(order[k]);
   const Eigen::Vector3d p_c = rays[first].T_w_c.inverse() * consistent->point.p_w;
   if (!(p_c.z() < options_.max_depth_m)) return;
-  const double lambda = 1.0 / p_c.z();
+  if (!createFeature(id, track, anchor, 1.0 / p_c.z())) return;
+  for (std::size_t k = first + 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
+}
+
+bool CameraPlugin::createFeature(std::uint64_t id, Track& track, KeyframeId anchor, double lambda) {
   const std::string block = featureBlock(id);
-  if (context_.states->find(block) != nullptr) return;  // cannot happen: ids are retired once
+  if (context_.states->find(block) != nullptr) return false;  // cannot happen: ids are retired once
   context_.states->create(block, ManifoldKind::kEuclidean, 1, &lambda, name_, anchor);
   track.has_block = true;
   track.anchor = anchor;
   track.observations.at(anchor).offered = true;
   track.lambda_made = lambda;
   ++features_made_;
-  for (std::size_t k = first + 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
+  return true;
+}
+
+Eigen::Vector2d CameraPlugin::compensatedXy(KeyframeId kf, const TrackObservation& obs) const {
+  return obs.observation.xy - (dtOf(kf) - obs.observation.dt0_s) * obs.observation.velocity;
 }
 
 const DepthProvider* CameraPlugin::depthProvider() {
@@ -423,7 +431,7 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
   if (!T_w_a) return false;
   const Pose T_b_c = currentTbc();
   // The anchor's ray as the factor sees it (eq. 8's compensation at the current offset).
-  const Eigen::Vector2d xy = a.observation.xy - (dtOf(anchor) - a.observation.dt0_s) * a.observation.velocity;
+  const Eigen::Vector2d xy = compensatedXy(anchor, a);
   const double ray_per_z = std::sqrt(1.0 + xy.squaredNorm());
   // The maps asked: the anchor's, then the window's keyframes nearest to its time (a LiDAR's).
   std::vector<std::pair<Timestamp, KeyframeId>> candidates;
@@ -469,24 +477,16 @@ bool CameraPlugin::tryDepthPrior(std::uint64_t id, Track& track, const std::vect
     if (!T_w_b) continue;
     const Eigen::Vector3d p_c = (*T_w_b * T_b_c).inverse() * p_w;
     if (!(p_c.z() > options_.min_depth_m)) continue;
-    const Eigen::Vector2d xy_k = o.observation.xy - (dtOf(order[k]) - o.observation.dt0_s) * o.observation.velocity;
+    const Eigen::Vector2d xy_k = compensatedXy(order[k], o);
     const Eigen::Vector2d r = o.sqrt_information * (p_c.head<2>() / p_c.z() - xy_k);
     agreed = r.squaredNorm() <= kTriangulationGate;
   }
   if (!agreed) return false;
-  const std::string block = featureBlock(id);
-  if (context_.states->find(block) != nullptr) return false;  // cannot happen: ids are retired once
-  const double lambda = 1.0 / depth->z_m;
-  context_.states->create(block, ManifoldKind::kEuclidean, 1, &lambda, name_, anchor);
-  track.has_block = true;
-  track.anchor = anchor;
-  track.observations.at(anchor).offered = true;
-  track.lambda_made = lambda;
+  if (!createFeature(id, track, anchor, 1.0 / depth->z_m)) return false;
   track.prior_z_m = depth->z_m;
   track.prior_sigma_m = depth->sigma_m;
   track.prior_gap_s = depth_gap_s;
-  ++features_made_;
-  track.depth_prior = batch.add(std::make_shared<DepthPriorFactor>(block, anchor, depth->z_m, depth->sigma_m));
+  track.depth_prior = batch.add(std::make_shared<DepthPriorFactor>(featureBlock(id), anchor, depth->z_m, depth->sigma_m));
   ++depth_priors_made_;
   for (std::size_t k = 1; k < order.size(); ++k) addFactor(id, track, order[k], batch);
   return true;
@@ -523,8 +523,7 @@ bool CameraPlugin::reanchor(std::uint64_t id, Track& track, MarginalizationBatch
   // The point from the old anchor (its ray compensated as the factor does), into the new one.
   const Pose T_b_c = currentTbc();
   const TrackObservation& old_anchor = track.observations.at(leaving);
-  const double delta_i = dtOf(leaving) - old_anchor.observation.dt0_s;
-  const Eigen::Vector2d xy_i = old_anchor.observation.xy - delta_i * old_anchor.observation.velocity;
+  const Eigen::Vector2d xy_i = compensatedXy(leaving, old_anchor);
   const Eigen::Vector3d p_w = (*T_w_bi * T_b_c) * (Eigen::Vector3d(xy_i.x(), xy_i.y(), 1.0) / *lambda);
   const Eigen::Vector3d p_ca = (*T_w_ba * T_b_c).inverse() * p_w;
   if (!(p_ca.z() > options_.min_depth_m) || !(p_ca.z() < options_.max_depth_m)) return false;
@@ -555,7 +554,7 @@ void CameraPlugin::onMarginalize(MarginalizationBatch& batch) {
     if (track.has_block && track.anchor == leaving) {
       if (feature_log_) {
         const TrackObservation& a = track.observations.at(leaving);
-        const Eigen::Vector2d xy = a.observation.xy - (dtOf(leaving) - a.observation.dt0_s) * a.observation.velocity;
+        const Eigen::Vector2d xy = compensatedXy(leaving, a);
         const double* lambda = context_.states->find(featureBlock(it->first));
         *feature_log_ << it->first << ',' << a.stamp << ',' << xy.x() << ',' << xy.y() << ','
                       << (lambda != nullptr ? *lambda : 0.0) << ',' << track.lambda_made << ','

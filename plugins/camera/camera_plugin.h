@@ -176,6 +176,12 @@ class CameraPlugin final : public SensorPlugin {
   Pose currentTbc() const;
   double currentDt() const;
   double dtOf(KeyframeId kf) const;
+  // An observation's normalised ray compensated to the keyframe's current offset (eq. 8), as
+  // the reprojection factor sees it.
+  Eigen::Vector2d compensatedXy(KeyframeId kf, const TrackObservation& obs) const;
+  // The feature block feat/<name>/<id> anchored at `anchor` with inverse depth `lambda`, and the
+  // track's record of it; false when the block exists already.
+  bool createFeature(std::uint64_t id, Track& track, KeyframeId anchor, double lambda);
   std::optional<Pose> poseOf(KeyframeId kf) const;
   std::string featureBlock(std::uint64_t id) const;
 
