@@ -4,11 +4,15 @@
 // about b's axes, the way the guess was made.
 #pragma once
 #include <cmath>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "run_util.h"
 
@@ -75,6 +79,45 @@ inline ExtrinsicError extrinsicError(const fs::path& summary_json, const std::st
   const Eigen::AngleAxisd dR(q.normalized().toRotationMatrix() * truth.linear().transpose());
   e.dtheta_deg = dR.angle() * dR.axis() * 180.0 / M_PI;
   return e;
+}
+
+// One run of `config` (configs/sim/) with the sensor's extrinsic told `guess` (through
+// `sensors.<sensor>.<matrix_key>.matrix`) and a prior of 5 cm / 2° (`extrinsic_sigma_m`,
+// `extrinsic_sigma_deg`), `sets` added; the estimate's error against `truth` at the end.
+// `status` and `log` say how the run went.
+struct ExtrinsicRun {
+  int status = -1;
+  std::string log;
+  ExtrinsicError error;
+};
+inline ExtrinsicRun runFromGuess(const std::string& config, const std::string& sensor, const std::string& matrix_key,
+                                 const Eigen::Isometry3d& guess, const Eigen::Isometry3d& truth,
+                                 const std::string& sets) {
+  ExtrinsicRun r;
+  const fs::path root = fs::temp_directory_path() / ("vilog_" + sensor + "_extrinsic_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const std::string key = "sensors." + sensor + ".";
+  r.status = runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/" + config + " " + sets + " --set '" +
+                          key + matrix_key + ".matrix=" + matrixText(guess) + "' --set " + key +
+                          "extrinsic_sigma_m=0.05 --set " + key + "extrinsic_sigma_deg=2.0 --out " + root.string(),
+                      &r.log);
+  if (r.status == 0) r.error = extrinsicError(root / "summary.json", sensor, truth);
+  fs::remove_all(root);
+  return r;
+}
+
+// The bound on a run from the 5 cm / 2° guess: every component within 2 cm and 0.2° of
+// the truth at the end (printed with `tag`).
+inline void expectEveryComponentFound(const ExtrinsicRun& run, const std::string& sensor, const std::string& tag) {
+  ASSERT_EQ(run.status, 0) << run.log;
+  const ExtrinsicError& e = run.error;
+  ASSERT_TRUE(e.found) << sensor << ".extrinsic missing or not finite in summary.json";
+  std::cout << "[ " << tag << " extrinsic ] from 5 cm / 2 deg off: dp " << e.dp_m.transpose() * 100.0
+            << " cm, dtheta " << e.dtheta_deg.transpose() << " deg\n";
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(e.dp_m[i]), 0.02) << "translation axis " << i;
+    EXPECT_LT(std::abs(e.dtheta_deg[i]), 0.2) << "rotation axis " << i;
+  }
 }
 
 }  // namespace vilog::e2e

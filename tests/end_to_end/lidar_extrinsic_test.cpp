@@ -3,10 +3,7 @@
 // direction of T_b_l is excited), the guess 5 cm and 2° off the truth with a prior that says so
 // (σ 5 cm, 2°). Required: every component within 2 cm and 0.2° of the truth at the end of the
 // run (60 s; the figures are in docs/benchmarks.md, "LiDAR extrinsic").
-#include <iostream>
 #include <string>
-
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -26,27 +23,9 @@ Eigen::Isometry3d trueTbl() {
 
 TEST(LidarExtrinsic, MavWithSweepsFindsEveryComponentFromFiveCentimetresAndTwoDegreesOff) {
   const Eigen::Isometry3d truth = trueTbl();
-  const Eigen::Isometry3d guess = fiveCentimetresTwoDegreesOff(truth);
-  const fs::path root = fs::temp_directory_path() / ("vilog_lidar_extrinsic_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  std::string log;
-  const int status = runVilog("run " + std::string(VILOG_SOURCE_DIR) +
-                                  "/configs/sim/mav_li.yaml --set source.duration_s=60 --set "
-                                  "source.mav.attitude_sweep_deg=20 --set 'sensors.lidar0.T_b_l.matrix=" +
-                                  matrixText(guess) +
-                                  "' --set sensors.lidar0.extrinsic_sigma_m=0.05 --set "
-                                  "sensors.lidar0.extrinsic_sigma_deg=2.0 --out " + root.string(),
-                              &log);
-  ASSERT_EQ(status, 0) << log;
-  const ExtrinsicError e = extrinsicError(root / "summary.json", "lidar0", truth);
-  fs::remove_all(root);
-  ASSERT_TRUE(e.found) << "lidar0.extrinsic missing or not finite in summary.json";
-  std::cout << "[ lidar extrinsic ] from 5 cm / 2 deg off: dp " << e.dp_m.transpose() * 100.0 << " cm, dtheta "
-            << e.dtheta_deg.transpose() << " deg\n";
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_LT(std::abs(e.dp_m[i]), 0.02) << "translation axis " << i;
-    EXPECT_LT(std::abs(e.dtheta_deg[i]), 0.2) << "rotation axis " << i;
-  }
+  const ExtrinsicRun run = runFromGuess("mav_li.yaml", "lidar0", "T_b_l", fiveCentimetresTwoDegreesOff(truth), truth,
+                                        "--set source.duration_s=60 --set source.mav.attitude_sweep_deg=20");
+  expectEveryComponentFound(run, "lidar0", "lidar");
 }
 
 }  // namespace

@@ -8,35 +8,26 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
-
-#include "run_util.h"
+#include "run_figures.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
-double ateOf(const std::string& sets, const fs::path& out) {
-  std::string log;
-  const int status = runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_lig.yaml" +
-                                  " --set source.duration_s=120" + sets + " --out " + out.string(),
-                              &log);
-  EXPECT_EQ(status, 0) << log;
-  if (status != 0) return -1.0;
-  return YAML::LoadFile((out / "summary.json").string())["ate_m"].as<double>();
-}
-
 TEST(LidarFaults, SpuriousReturnsAndMovingObjectsKeepTheCleanRunsAccuracy) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_lidar_faults";
   fs::remove_all(root);
-  const double clean = ateOf(" --set source.faults.lidar.spurious_rate=0", root / "clean");
-  const double faulty = ateOf(" --set source.faults.lidar.spurious_rate=0.01 --set "
-                              "'source.faults.lidar.moving_objects=[{t_s: 50, speed_mps: 2.0}, "
-                              "{t_s: 90, speed_mps: 3.0}]'",
-                              root / "faults");
-  ASSERT_GT(clean, 0.0);
-  ASSERT_GT(faulty, 0.0);
+  const RunFigures clean_run = runConfig(
+      "urban_lig.yaml", "--set source.duration_s=120 --set source.faults.lidar.spurious_rate=0", root / "clean");
+  ASSERT_EQ(clean_run.status, 0) << clean_run.log;
+  const RunFigures faulty_run = runConfig("urban_lig.yaml",
+                                          "--set source.duration_s=120 --set source.faults.lidar.spurious_rate=0.01 "
+                                          "--set 'source.faults.lidar.moving_objects=[{t_s: 50, speed_mps: 2.0}, "
+                                          "{t_s: 90, speed_mps: 3.0}]'",
+                                          root / "faults");
+  ASSERT_EQ(faulty_run.status, 0) << faulty_run.log;
+  const double clean = clean_run.ate_m, faulty = faulty_run.ate_m;
   EXPECT_LE(faulty, 1.2 * clean);
   std::cout << "[ lidar faults ] ATE " << faulty << " m with the faults, " << clean << " m clean\n";
 }

@@ -39,22 +39,15 @@ TEST_P(LidarTimeOffsetSweep, MeanWithinHalfAMillisecondRmseWithinOne) {
                                   " --out " + out.string(),
                               &log);
   ASSERT_EQ(status, 0) << log;
-  double sum = 0.0, sum_sq = 0.0;
-  int n = 0;
-  for (const auto& [t, dt] : calibrationSeries(out / "calibration.csv", "lidar0.dt_s")) {
-    ASSERT_TRUE(std::isfinite(dt)) << "at " << t << " s";
-    if (t < 100.0) continue;
-    sum += dt;
-    sum_sq += (dt - truth) * (dt - truth);
-    ++n;
-  }
-  ASSERT_GT(n, 100);
-  const double mean = sum / n, rmse = std::sqrt(sum_sq / n);
+  const SeriesAgainstTruth e =
+      seriesAgainstTruth(calibrationSeries(out / "calibration.csv", "lidar0.dt_s"), truth, 100.0);
+  ASSERT_FALSE(e.nonfinite_at) << "at " << *e.nonfinite_at << " s";
+  ASSERT_GT(e.n, 100);
   std::cout << "[ lidar offset sweep ] seed " << seed << ", shift +" << shift_ms << " ms, truth "
-            << truth * 1e3 << " ms: mean " << mean * 1e3 << " ms, RMSE " << rmse * 1e3 << " ms over " << n
+            << truth * 1e3 << " ms: mean " << e.mean * 1e3 << " ms, RMSE " << e.rmse * 1e3 << " ms over " << e.n
             << " windows\n";
-  EXPECT_LT(std::abs(mean - truth), 0.0005);
-  EXPECT_LT(rmse, 0.001);
+  EXPECT_LT(std::abs(e.mean - truth), 0.0005);
+  EXPECT_LT(e.rmse, 0.001);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedsAndShifts, LidarTimeOffsetSweep,

@@ -9,53 +9,30 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
-
-#include "run_util.h"
+#include "run_figures.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
-struct Figures {
-  double ate_m = 0.0;
-  double are_deg = 0.0;
-};
-
-Figures runUrbanIg(int seed, const std::string& sets, const fs::path& out) {
-  std::string log;
-  const int status = runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
-                                  " --set source.seed=" + std::to_string(seed) + sets +
-                                  " --out " + out.string(),
-                              &log);
-  EXPECT_EQ(status, 0) << log;
-  if (status != 0) return {};
-  const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
-  return {summary["ate_m"].as<double>(), summary["are_deg"].as<double>()};
-}
-
 TEST(CalibrationObservabilitySeeds, UrbanLeverArmEstimatedIsNoWorseThanHeldOverTenSeeds) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_seeds";
   fs::remove_all(root);
-  constexpr int kSeeds = 10;
-  double ate_estimated = 0.0, ate_held = 0.0, are_estimated = 0.0, are_held = 0.0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const std::string tag = "seed" + std::to_string(seed);
-    const Figures e = runUrbanIg(seed, "", root / (tag + "_estimated"));
-    const Figures h = runUrbanIg(seed, " --set sensors.gnss0.estimate_lever_arm=false", root / (tag + "_held"));
-    EXPECT_LE(e.ate_m, 1.05 * h.ate_m) << tag;
-    ate_estimated += e.ate_m / kSeeds;
-    ate_held += h.ate_m / kSeeds;
-    are_estimated += e.are_deg / kSeeds;
-    are_held += h.are_deg / kSeeds;
-    std::cout << "[ seeds    ] " << tag << ": ATE " << e.ate_m << " m estimated, " << h.ate_m
+  const LeverArmSeeds r = leverArmEstimatedAgainstHeld("urban_ig.yaml", 10, root);
+  for (std::size_t i = 0; i < r.estimated.size(); ++i) {
+    const RunFigures& e = r.estimated[i];
+    const RunFigures& h = r.held[i];
+    ASSERT_EQ(e.status, 0) << e.log;
+    ASSERT_EQ(h.status, 0) << h.log;
+    EXPECT_LE(e.ate_m, 1.05 * h.ate_m) << "seed " << i + 1;
+    std::cout << "[ seeds    ] seed" << i + 1 << ": ATE " << e.ate_m << " m estimated, " << h.ate_m
               << " m held; ARE " << e.are_deg << " / " << h.are_deg << " deg\n";
   }
-  EXPECT_LE(ate_estimated, ate_held);
-  EXPECT_LE(are_estimated, 1.02 * are_held);
-  std::cout << "[ seeds    ] mean ATE " << ate_estimated << " m estimated, " << ate_held
-            << " m held; mean ARE " << are_estimated << " / " << are_held << " deg\n";
+  EXPECT_LE(r.ate_estimated, r.ate_held);
+  EXPECT_LE(r.are_estimated, 1.02 * r.are_held);
+  std::cout << "[ seeds    ] mean ATE " << r.ate_estimated << " m estimated, " << r.ate_held
+            << " m held; mean ARE " << r.are_estimated << " / " << r.are_held << " deg\n";
 }
 
 }  // namespace

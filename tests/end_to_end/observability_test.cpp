@@ -18,17 +18,12 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "run_util.h"
+#include "run_figures.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace vilog::e2e;  // NOLINT: test-local helpers
-
-std::string urbanIg(const std::string& sets, const fs::path& out) {
-  return "run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
-         " --set source.duration_s=300" + sets + " --out " + out.string();
-}
 
 // The yaw (rad, unwrapped) of each pose of a TUM trajectory: the body's forward axis in the world.
 std::vector<double> unwrappedYaw(const std::vector<TumPose>& poses) {
@@ -46,8 +41,8 @@ std::vector<double> unwrappedYaw(const std::vector<TumPose>& poses) {
 TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability";
   fs::remove_all(root);
-  std::string log;
-  ASSERT_EQ(runVilog(urbanIg("", root / "run"), &log), 0) << log;
+  const RunFigures run = runConfig("urban_ig.yaml", "--set source.duration_s=300", root / "run");
+  ASSERT_EQ(run.status, 0) << run.log;
   // The yaw swept over each window's span, from the estimated trajectory (one pose a keyframe).
   const std::vector<TumPose> poses = readTum(root / "run" / "trajectory.tum");
   const std::vector<double> yaw = unwrappedYaw(poses);
@@ -124,16 +119,14 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmZHeldAlwaysXYReleasedInTurnsOnly)
 TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_figures";
   fs::remove_all(root);
-  std::string log;
-  ASSERT_EQ(runVilog(urbanIg("", root / "estimated"), &log), 0) << log;
-  ASSERT_EQ(runVilog(urbanIg(" --set sensors.gnss0.estimate_lever_arm=false", root / "held"), &log), 0)
-      << log;
-  const YAML::Node estimated = YAML::LoadFile((root / "estimated" / "summary.json").string());
-  const YAML::Node held = YAML::LoadFile((root / "held" / "summary.json").string());
-  const double ate_estimated = estimated["ate_m"].as<double>();
-  const double ate_held = held["ate_m"].as<double>();
-  const double are_estimated = estimated["are_deg"].as<double>();
-  const double are_held = held["are_deg"].as<double>();
+  const RunFigures estimated_run = runConfig("urban_ig.yaml", "--set source.duration_s=300", root / "estimated");
+  ASSERT_EQ(estimated_run.status, 0) << estimated_run.log;
+  const RunFigures held_run = runConfig(
+      "urban_ig.yaml", "--set source.duration_s=300 --set sensors.gnss0.estimate_lever_arm=false", root / "held");
+  ASSERT_EQ(held_run.status, 0) << held_run.log;
+  const YAML::Node& estimated = estimated_run.summary;
+  const double ate_estimated = estimated_run.ate_m, ate_held = held_run.ate_m;
+  const double are_estimated = estimated_run.are_deg, are_held = held_run.are_deg;
   EXPECT_LE(ate_estimated, 1.02 * ate_held);
   EXPECT_LE(are_estimated, 1.02 * are_held);
   // Its z is held in every window; the released directions (x and y in the turns) are
@@ -153,29 +146,13 @@ TEST(CalibrationObservabilityRun, UrbanLeverArmEstimatedIsNoWorseThanHeld) {
 TEST(CalibrationObservabilityRun, MavLeverArmEstimatedIsNoWorseThanHeld) {
   const fs::path root = fs::path(VILOG_BINARY_DIR) / "e2e_observability_mav";
   fs::remove_all(root);
-  constexpr int kSeeds = 5;
-  double ate_estimated = 0.0, ate_held = 0.0, are_estimated = 0.0, are_held = 0.0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    for (const bool estimate : {true, false}) {
-      const fs::path out = root / ("seed" + std::to_string(seed) + (estimate ? "_estimated" : "_held"));
-      std::string log;
-      ASSERT_EQ(runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/mav_ig.yaml" +
-                             " --set source.seed=" + std::to_string(seed) +
-                             (estimate ? "" : " --set sensors.gnss0.estimate_lever_arm=false") +
-                             " --out " + out.string(),
-                         &log),
-                0)
-          << log;
-      const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
-      (estimate ? ate_estimated : ate_held) += summary["ate_m"].as<double>() / kSeeds;
-      (estimate ? are_estimated : are_held) += summary["are_deg"].as<double>() / kSeeds;
-    }
-  }
-  EXPECT_LE(ate_estimated, ate_held);
-  EXPECT_LE(are_estimated, 1.02 * are_held);
-  std::cout << "[ observab ] mav, mean of " << kSeeds << " seeds: ATE " << ate_estimated
-            << " m estimated, " << ate_held << " m held; ARE " << are_estimated << " / "
-            << are_held << " deg\n";
+  const LeverArmSeeds r = leverArmEstimatedAgainstHeld("mav_ig.yaml", 5, root);
+  ASSERT_TRUE(r.all_ran) << r.estimated.back().log << r.held.back().log;
+  EXPECT_LE(r.ate_estimated, r.ate_held);
+  EXPECT_LE(r.are_estimated, 1.02 * r.are_held);
+  std::cout << "[ observab ] mav, mean of " << r.estimated.size() << " seeds: ATE " << r.ate_estimated
+            << " m estimated, " << r.ate_held << " m held; ARE " << r.are_estimated << " / " << r.are_held
+            << " deg\n";
 }
 
 }  // namespace

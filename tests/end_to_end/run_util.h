@@ -340,4 +340,33 @@ inline std::vector<std::pair<double, double>> calibrationSeries(const fs::path& 
   return out;
 }
 
+// The per-window estimates of a calibration series (calibrationSeries) from `after_s` on against
+// their truth: how many, their mean and their RMSE about the truth; `nonfinite_at` is the time of
+// the first estimate that is not finite (then the figures are not computed).
+struct SeriesAgainstTruth {
+  int n = 0;
+  double mean = 0.0, rmse = 0.0;
+  std::optional<double> nonfinite_at;
+};
+inline SeriesAgainstTruth seriesAgainstTruth(const std::vector<std::pair<double, double>>& series, double truth,
+                                             double after_s) {
+  SeriesAgainstTruth r;
+  double sum = 0.0, sum_sq = 0.0;
+  for (const auto& [t, value] : series) {
+    if (!std::isfinite(value)) {
+      r.nonfinite_at = t;
+      return r;
+    }
+    if (t < after_s) continue;
+    sum += value;
+    sum_sq += (value - truth) * (value - truth);
+    ++r.n;
+  }
+  if (r.n > 0) {
+    r.mean = sum / r.n;
+    r.rmse = std::sqrt(sum_sq / r.n);
+  }
+  return r;
+}
+
 }  // namespace vilog::e2e

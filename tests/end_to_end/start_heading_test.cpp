@@ -16,9 +16,7 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
-
-#include "run_util.h"
+#include "run_figures.h"
 
 namespace {
 
@@ -26,23 +24,18 @@ namespace fs = std::filesystem;
 
 struct HeadingRun {
   double heading_deg = 0.0;
-  int status = -1;
-  std::string log;
-  YAML::Node summary;
+  vilog::e2e::RunFigures run;
 };
 
 HeadingRun runAtHeading(double heading_deg) {
-  HeadingRun r;
-  r.heading_deg = heading_deg;
   const fs::path out = fs::temp_directory_path() /
                        ("vilog_heading_" + std::to_string(::getpid()) + "_" +
                         std::to_string(static_cast<int>(heading_deg)));
   fs::remove_all(out);
-  r.status = vilog::e2e::runVilog("run " + std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_ig.yaml" +
-                                      " --set source.gnss.noise_frame=route --set source.start_heading_deg=" +
-                                      std::to_string(heading_deg) + " --out " + out.string(),
-                                  &r.log);
-  if (r.status == 0) r.summary = YAML::LoadFile((out / "summary.json").string());
+  HeadingRun r{heading_deg, vilog::e2e::runConfig("urban_ig.yaml",
+                                                  "--set source.gnss.noise_frame=route --set source.start_heading_deg=" +
+                                                      std::to_string(heading_deg),
+                                                  out)};
   fs::remove_all(out);
   return r;
 }
@@ -52,19 +45,19 @@ TEST(StartHeading, UrbanIgAlignsAndHoldsItsFiguresAtEveryHeading) {
   for (const double heading : {0.0, 37.0, 180.0, -100.0}) runs.push_back(runAtHeading(heading));
   for (const HeadingRun& r : runs) {
     SCOPED_TRACE("start heading " + std::to_string(r.heading_deg) + " deg");
-    ASSERT_EQ(r.status, 0) << r.log;
-    const YAML::Node calibration = r.summary["calibration"];
-    ASSERT_EQ(calibration["gnss0.heading_aligned"][0].as<int>(), 1) << r.log;
+    ASSERT_EQ(r.run.status, 0) << r.run.log;
+    const YAML::Node calibration = r.run.summary["calibration"];
+    ASSERT_EQ(calibration["gnss0.heading_aligned"][0].as<int>(), 1) << r.run.log;
     // The alignment's yaw is the world's: within a few tenths of a degree of the start heading.
     const double yaw_deg = calibration["gnss0.heading_yaw_deg"][0].as<double>();
     EXPECT_NEAR(std::remainder(yaw_deg - r.heading_deg, 360.0), 0.0, 0.3);
-    const double ate = r.summary["ate_m"].as<double>();
-    const double are = r.summary["are_deg"].as<double>();
+    const double ate = r.run.ate_m;
+    const double are = r.run.are_deg;
     EXPECT_LT(ate, 0.10);
     EXPECT_LT(are, 0.3);
     // The same figures as at 0 deg: the estimator is blind to the heading.
-    const double ate0 = runs.front().summary["ate_m"].as<double>();
-    const double are0 = runs.front().summary["are_deg"].as<double>();
+    const double ate0 = runs.front().run.ate_m;
+    const double are0 = runs.front().run.are_deg;
     EXPECT_NEAR(ate, ate0, 0.01 * ate0);
     EXPECT_NEAR(are, are0, 0.005);
     std::cout << "[ heading  ] " << r.heading_deg << " deg: ATE " << ate << " m, ARE " << are
