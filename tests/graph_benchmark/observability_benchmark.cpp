@@ -3,8 +3,15 @@
 // chained by 15-dimensional IMU-like factors, a camera extrinsic (6) and time offset (1), and
 // N inverse-depth features of 2–10 observations each (2-dimensional factors on the anchor pose,
 // the observing pose, the extrinsic, the offset and the feature). The factors are linear with
-// fixed random Jacobians: the figure includes their evaluation through the kernel's linearize()
-// (a real reprojection factor costs more to evaluate; the elimination is what is measured).
+// fixed random Jacobians.
+//   BM_CalibrationObservability             the kernel's call: every factor evaluated (through
+//                                           evaluateFactor, tangent Jacobians) and the elimination
+//   BM_CalibrationObservabilityElimination  the elimination alone: the window linearised once
+//                                           outside the timed loop (linearizeObservability)
+//   BM_CalibrationObservabilityReference    the square-root implementation before issue 9's
+//                                           fast path (tests/graph/calibration_observability_reference.h),
+//                                           evaluation included: the baseline, in the same run
+// A real reprojection factor costs more to evaluate than these; the elimination is what differs.
 //
 //   observability_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <memory>
@@ -14,6 +21,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../graph/calibration_observability_reference.h"
 #include "graph/calibration_observability.h"
 #include "state/state_registry.h"
 #include "vilog/state_names.h"
@@ -109,6 +117,27 @@ void BM_CalibrationObservability(benchmark::State& state) {
   state.counters["factors"] = static_cast<double>(window.factors.size());
 }
 BENCHMARK(BM_CalibrationObservability)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_CalibrationObservabilityElimination(benchmark::State& state) {
+  const SyntheticWindow window(static_cast<int>(state.range(0)));
+  const ObservabilityJacobians jacobians = linearizeObservability(window.problem, window.states);
+  for (auto _ : state) {
+    auto result = computeCalibrationObservability(jacobians);
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["factors"] = static_cast<double>(window.factors.size());
+}
+BENCHMARK(BM_CalibrationObservabilityElimination)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_CalibrationObservabilityReference(benchmark::State& state) {
+  const SyntheticWindow window(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    auto result = reference::computeCalibrationObservability(window.problem, window.states);
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["factors"] = static_cast<double>(window.factors.size());
+}
+BENCHMARK(BM_CalibrationObservabilityReference)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vilog::kernel

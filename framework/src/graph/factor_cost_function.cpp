@@ -39,13 +39,13 @@ bool allFinite(const double* values, int n) {
 // Factor::evaluate with every output poisoned first and checked after: false unless the
 // factor succeeded and wrote finite values into every requested output.
 bool evaluateChecked(const Factor& factor, double const* const* parameters,
-                     const std::vector<int>& block_sizes, double* residuals,
+                     const int* block_sizes, std::size_t blocks, double* residuals,
                      double** jacobians) {
   constexpr double kPoison = std::numeric_limits<double>::quiet_NaN();
   const int rows = factor.residualDim();
   std::fill(residuals, residuals + rows, kPoison);
   if (jacobians != nullptr) {
-    for (std::size_t i = 0; i < block_sizes.size(); ++i) {
+    for (std::size_t i = 0; i < blocks; ++i) {
       if (jacobians[i] != nullptr) {
         std::fill(jacobians[i], jacobians[i] + rows * block_sizes[i], kPoison);
       }
@@ -54,7 +54,7 @@ bool evaluateChecked(const Factor& factor, double const* const* parameters,
   if (!factor.evaluate(parameters, residuals, jacobians)) return false;
   if (!allFinite(residuals, rows)) return false;
   if (jacobians != nullptr) {
-    for (std::size_t i = 0; i < block_sizes.size(); ++i) {
+    for (std::size_t i = 0; i < blocks; ++i) {
       if (jacobians[i] != nullptr && !allFinite(jacobians[i], rows * block_sizes[i])) {
         return false;
       }
@@ -91,7 +91,8 @@ bool FactorCostFunction::Evaluate(double const* const* parameters, double* resid
                                   double** jacobians) const {
   bool ok = false;
   try {
-    ok = evaluateChecked(*factor_, parameters, parameter_block_sizes(), residuals, jacobians);
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    ok = evaluateChecked(*factor_, parameters, sizes.data(), sizes.size(), residuals, jacobians);
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(error_mutex_);
     if (!evaluation_error_) evaluation_error_ = e.what();
@@ -131,7 +132,14 @@ bool evaluateFactor(const Factor& factor, const StateRegistry& registry, double*
     sizes.push_back(infoOrThrow(factor, registry, name).ambient_size);
     parameters.push_back(registry.find(name));
   }
-  return evaluateChecked(factor, parameters.data(), sizes, residuals, jacobians);
+  return evaluateChecked(factor, parameters.data(), sizes.data(), sizes.size(), residuals,
+                         jacobians);
+}
+
+bool evaluateFactor(const Factor& factor, const double* const* parameters,
+                    const int* ambient_sizes, double* residuals, double** jacobians) {
+  return evaluateChecked(factor, parameters, ambient_sizes, factor.blocks().size(), residuals,
+                         jacobians);
 }
 
 double squaredWhitenedResidual(const Factor& factor, const StateRegistry& registry) {

@@ -60,6 +60,11 @@ std::vector<double*> gatherParameterBlocks(const Factor& factor, StateRegistry& 
 bool evaluateFactor(const Factor& factor, const StateRegistry& registry, double* residuals,
                     double** jacobians = nullptr);
 
+/// As above with the factor's blocks already looked up: `parameters` and `ambient_sizes` in the
+/// factor's block order (for callers that evaluate many factors over the same blocks).
+bool evaluateFactor(const Factor& factor, const double* const* parameters,
+                    const int* ambient_sizes, double* residuals, double** jacobians);
+
 /// D = ‖e‖² of the whitened residual at the registry's current values (Algorithm 1, line 5),
 /// with no robust loss. +infinity when the evaluation fails (so every policy rejects it).
 /// Throws as evaluateFactor().
