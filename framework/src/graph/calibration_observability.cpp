@@ -72,6 +72,18 @@ Eigen::MatrixXd schurKeepLast(const Eigen::MatrixXd& H, int keep) {
 // down a column of C.
 void addTransposeProduct(double* C, Eigen::Index ldc, const double* A, const double* B,
                          Eigen::Index stride, int rows, int ta, int tb, bool upper) {
+  if (rows == 2) {  // a reprojection factor's: both rows in one pass over C's column
+    const double* a0 = A;
+    const double* a1 = A + stride;
+    for (int j = 0; j < tb; ++j) {
+      double* c = C + j * ldc;
+      const double b0 = B[j];
+      const double b1 = B[stride + j];
+      const int end = upper ? std::min(j + 1, ta) : ta;
+      for (int i = 0; i < end; ++i) c[i] += a0[i] * b0 + a1[i] * b1;
+    }
+    return;
+  }
   for (int j = 0; j < tb; ++j) {
     double* c = C + j * ldc;
     const int end = upper ? std::min(j + 1, ta) : ta;
@@ -403,8 +415,10 @@ std::vector<SensorObservability> computeCalibrationObservability(
     int hf;      // in HF
   };
   std::vector<std::pair<std::size_t, int>> gram_runs;
-  auto addGram = [&](const Eigen::Ref<const RowMatrix>& J, std::vector<Slot>& slots) {
-    std::sort(slots.begin(), slots.end(), [](const Slot& a, const Slot& b) { return a.hf < b.hf; });
+  // `couple_blocks` false: the caller records the coupling itself (a feature's group at once).
+  auto addGram = [&](const Eigen::Ref<const RowMatrix>& J, std::vector<Slot>& slots, bool couple_blocks) {
+    const auto by_hf = [](const Slot& a, const Slot& b) { return a.hf < b.hf; };
+    if (!std::is_sorted(slots.begin(), slots.end(), by_hf)) std::sort(slots.begin(), slots.end(), by_hf);
     const Eigen::Index stride = J.outerStride();
     const int rows = static_cast<int>(J.rows());
     // Runs of slots adjacent both in HF and in J: one product each pair of runs.
@@ -429,6 +443,7 @@ std::vector<SensorObservability> computeCalibrationObservability(
                             gram_runs[static_cast<std::size_t>(b)].second, a == b);
       }
     }
+    if (!couple_blocks) return;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       for (std::size_t k = i; k < slots.size(); ++k) couple(slots[i].block, slots[k].block);
     }
@@ -438,7 +453,20 @@ std::vector<SensorObservability> computeCalibrationObservability(
   std::vector<Slot> group_slots;
   std::vector<int> in_group;
   std::vector<std::pair<std::size_t, int>> runs;
-  RowMatrix factor_rows;
+  // One buffer for a factor's rows (no allocation per factor): the most rows and columns any
+  // factor has, the feature's column included.
+  Eigen::Index most_rows = 0, most_columns = 1;
+  for (const ObservabilityJacobians::FactorRows& f : L.factors) {
+    Eigen::Index columns = 1;
+    for (int e = f.first; e < f.first + f.count; ++e) columns += L.tangent[L.entries[static_cast<std::size_t>(e)].block];
+    most_rows = std::max<Eigen::Index>(most_rows, f.rows);
+    most_columns = std::max(most_columns, columns);
+  }
+  RowMatrix factor_buffer(most_rows, most_columns);
+  // Per block of L: the feature group it was last seen in, and its column in that group's h.
+  std::vector<int> in_group_stamp(L.tangent.size(), -1);
+  std::vector<int> group_column_of(L.tangent.size(), -1);
+  int group_stamp = -1;
   Eigen::VectorXd h;
   for (const auto& [root, factors] : groups) {
     // The common case: one 1-D feature (an inverse depth) and its factors. Each factor's JᵀJ over
@@ -458,21 +486,22 @@ std::vector<SensorObservability> computeCalibrationObservability(
     if (one_scalar) {
       // The group's blocks in HF order, their columns in h; runs of blocks adjacent in HF (a
       // feature's consecutive keyframes, Θ) are handled as one.
+      ++group_stamp;
       group_slots.clear();
       for (int fi : factors) {
         const ObservabilityJacobians::FactorRows& f = L.factors[static_cast<std::size_t>(fi)];
         for (int e = f.first; e < f.first + f.count; ++e) {
           const int b = L.entries[static_cast<std::size_t>(e)].block;
-          if (b >= feature_begin) continue;
-          if (std::none_of(group_slots.begin(), group_slots.end(), [&](const Slot& s) { return s.block == b; })) {
-            group_slots.push_back({b, 0, hfColumn(b)});
-          }
+          if (b >= feature_begin || in_group_stamp[static_cast<std::size_t>(b)] == group_stamp) continue;
+          in_group_stamp[static_cast<std::size_t>(b)] = group_stamp;
+          group_slots.push_back({b, 0, hfColumn(b)});
         }
       }
       std::sort(group_slots.begin(), group_slots.end(), [](const Slot& a, const Slot& b) { return a.hf < b.hf; });
       int group_columns = 0;
       for (Slot& s : group_slots) {
         s.column = group_columns;
+        group_column_of[static_cast<std::size_t>(s.block)] = group_columns;
         group_columns += L.tangent[s.block];
       }
       h.setZero(group_columns);
@@ -483,22 +512,26 @@ std::vector<SensorObservability> computeCalibrationObservability(
         // the feature last. Slot::column: the column in these rows; `in_group`: in h.
         slots.clear();
         in_group.clear();
-        for (const Slot& g : group_slots) {
-          bool here = false;
-          for (int e = f.first; e < f.first + f.count && !here; ++e) {
-            here = L.entries[static_cast<std::size_t>(e)].block == g.block;
+        for (int e = f.first; e < f.first + f.count; ++e) {
+          const int b = L.entries[static_cast<std::size_t>(e)].block;
+          if (b >= feature_begin ||
+              std::any_of(slots.begin(), slots.end(), [&](const Slot& x) { return x.block == b; })) {
+            continue;
           }
-          if (here) {
-            slots.push_back({g.block, 0, g.hf});
-            in_group.push_back(g.column);
-          }
+          slots.push_back({b, 0, hfColumn(b)});
         }
+        // In HF order (a few blocks: insertion sort).
+        for (std::size_t i = 1; i < slots.size(); ++i) {
+          for (std::size_t k = i; k > 0 && slots[k].hf < slots[k - 1].hf; --k) std::swap(slots[k], slots[k - 1]);
+        }
+        for (const Slot& x : slots) in_group.push_back(group_column_of[static_cast<std::size_t>(x.block)]);
         int n = 0;
         for (Slot& s : slots) {
           s.column = n;
           n += L.tangent[s.block];
         }
-        factor_rows.setZero(f.rows, n + 1);
+        auto factor_rows = factor_buffer.topLeftCorner(f.rows, n + 1);
+        factor_rows.setZero();
         for (int e = f.first; e < f.first + f.count; ++e) {
           const ObservabilityJacobians::Entry& entry = L.entries[static_cast<std::size_t>(e)];
           if (entry.block >= feature_begin) {
@@ -508,7 +541,7 @@ std::vector<SensorObservability> computeCalibrationObservability(
           const auto s = std::find_if(slots.begin(), slots.end(), [&](const Slot& x) { return x.block == entry.block; });
           factor_rows.middleCols(s->column, L.tangent[entry.block]) += jacobian(entry, f.rows);
         }
-        if (n > 0) addGram(factor_rows.leftCols(n), slots);
+        if (n > 0) addGram(factor_rows.leftCols(n), slots, false);
         const Eigen::Index stride = factor_rows.outerStride();
         const double* j = factor_rows.data() + n;
         for (int r = 0; r < f.rows; ++r) jj += j[r * stride] * j[r * stride];
@@ -521,6 +554,10 @@ std::vector<SensorObservability> computeCalibrationObservability(
                               1, width, false);
           i = k;
         }
+      }
+      // Every pair of the group's blocks is coupled (its factors' pairs and the downdate's).
+      for (std::size_t i = 0; i < group_slots.size(); ++i) {
+        for (std::size_t k = i; k < group_slots.size(); ++k) couple(group_slots[i].block, group_slots[k].block);
       }
       if (jj > 0.0) {
         // − h hᵀ / jj, run pair by run pair.
@@ -541,9 +578,6 @@ std::vector<SensorObservability> computeCalibrationObservability(
             subtractOuter(&HF(sa.hf, sb.hf), HF.outerStride(), h.data() + sa.column, h.data() + sb.column,
                           1.0 / jj, runs[a].second, runs[b].second, a == b);
           }
-        }
-        for (std::size_t i = 0; i < group_slots.size(); ++i) {
-          for (std::size_t k = i; k < group_slots.size(); ++k) couple(group_slots[i].block, group_slots[k].block);
         }
       }
       continue;
@@ -611,7 +645,7 @@ std::vector<SensorObservability> computeCalibrationObservability(
     }
     slots.clear();
     for (std::size_t k = 0; k < rest.size(); ++k) slots.push_back({rest[k], at_rest[k], hfColumn(rest[k])});
-    if (projected.rows() > 0) addGram(projected, slots);
+    if (projected.rows() > 0) addGram(projected, slots, true);
   }
 
   // HF back to square-root rows, η block by η block (a right-looking block Cholesky within the
