@@ -56,10 +56,14 @@ vilog_add_test(test_lidar_time_offset_sweep SOURCES lidar_time_offset_sweep_test
 add_dependencies(test_lidar_time_offset_sweep vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
                  vilog_plugin_gnss vilog_plugin_chi2)
 
-# The VI topology (camera and IMU) on urban 120 s: drift within issue 12's required 1 % of the
-# distance, the camera active while driving, its offset found. Not instrumented (not `unit`).
+# The VI topology (camera and IMU) on urban 120 s: the camera holds the drift, is active while
+# driving, finds its offset. Not instrumented (not `unit`).
 vilog_add_test(test_visual_inertial SOURCES visual_inertial_test.cpp LABELS end_to_end)
 add_dependencies(test_visual_inertial vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
+                 vilog_plugin_chi2)
+# Issue 12's required VI drift (1 % of the distance) on urban 1200 s, seeds 1-3 (label `long`).
+vilog_add_test(test_visual_inertial_seeds SOURCES visual_inertial_seeds_test.cpp LABELS long)
+add_dependencies(test_visual_inertial_seeds vilog_plugin_sim vilog_plugin_imu vilog_plugin_camera
                  vilog_plugin_chi2)
 
 # Every usage line the configs show in their comments runs as written (shortened to 20 s).
