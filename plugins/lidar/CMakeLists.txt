@@ -3,8 +3,9 @@
 # pose-only point-to-plane registration (Ceres, analytic Jacobian) for the real-data tests, and
 # a ray's depth off a map (ray_depth, behind the plugin's depth_provider service).
 #
-# Only PCL's common and kdtree components are used, and only in point_index.cpp: its headers
-# (FLANN, Boost) stay out of every header here. These two components need neither VTK nor MPI.
+# PCL's kdtree component is found for its k-d tree library, FLANN, which point_index.cpp uses
+# directly (one query at a time: pcl::KdTreeFLANN's search opens an OpenMP region per call); its
+# headers stay out of every header here. These two components need neither VTK nor MPI.
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree)
 
 set(VILOG_LIDAR_FRONTEND_SOURCES
@@ -26,8 +27,8 @@ vilog_add_plugin_objects(vilog_lidar_frontend
   SOURCES ${VILOG_LIDAR_FRONTEND_SOURCES}
   LIBRARIES Eigen3::Eigen Ceres::ceres)
 target_include_directories(vilog_lidar_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# PCL only where it is used: point_index.cpp includes it; its libraries reach whoever links the
-# objects (PUBLIC), its include folders and definitions stay private.
+# PCL (FLANN) only where it is used: point_index.cpp includes it; its libraries reach whoever
+# links the objects (PUBLIC), its include folders and definitions stay private.
 target_include_directories(vilog_lidar_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(vilog_lidar_frontend PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vilog_lidar_frontend PUBLIC ${PCL_LIBRARIES})

@@ -8,7 +8,8 @@
 
 namespace vilog::lidar {
 
-/// A k-d tree over a cloud's points (pcl::KdTreeFLANN inside; PCL stays out of this header).
+/// A k-d tree over a cloud's points (FLANN's, as under pcl::KdTreeFLANN; kept out of this header).
+/// Non-finite points are left out; indices are the cloud's.
 /// Built once, queried many times; const queries are thread-compatible.
 class PointIndex {
  public:
