@@ -20,6 +20,8 @@ PlanePointResult extractPlanePoints(const PointCloud& cloud, const PointIndex& i
     throw std::invalid_argument("extractPlanePoints: the index holds " + std::to_string(index.size()) +
                                 " points, the cloud " + std::to_string(cloud.points.size()));
   PlanePointResult result;
+  result.points.reserve((cloud.points.size() + static_cast<std::size_t>(options.stride) - 1) /
+                        static_cast<std::size_t>(options.stride));
   std::vector<int> neighbours;
   std::vector<float> squared;
   std::vector<std::uint16_t> rings;
