@@ -9,11 +9,6 @@
 
 namespace vilog::lidar {
 
-// FLANN's single k-d tree (the index pcl::KdTreeFLANN builds, with its 15 points a leaf),
-// searched one query at a time through findNeighbors. pcl::KdTreeFLANN::nearestKSearch goes
-// through FLANN's batch knnSearch, which opens an OpenMP parallel region for every call: with one
-// query a point that was about a third of the LiDAR front end's time (futex calls and the thread
-// team's set-up), for the same tree and the same neighbours.
 namespace {
 
 // The k nearest within a radius, written into the caller's buffers: FLANN's KNNSimpleResultSet
@@ -51,9 +46,14 @@ class NearestWithin final : public flann::ResultSet<float> {
 
 }  // namespace
 
+// FLANN's single k-d tree (the index pcl::KdTreeFLANN builds, with its 15 points a leaf),
+// searched one query at a time through findNeighbors. pcl::KdTreeFLANN::nearestKSearch goes
+// through FLANN's batch knnSearch, which opens an OpenMP parallel region for every call: with one
+// query a point that was about a third of the LiDAR front end's time (futex calls and the thread
+// team's set-up), for the same tree and the same neighbours.
 struct PointIndex::Impl {
   using Tree = flann::KDTreeSingleIndex<flann::L2_Simple<float>>;
-  std::vector<float> xyz;      // the finite points, x0 y0 z0 x1 ... (the tree keeps its own copy)
+  std::vector<float> xyz;      // the finite points, x0 y0 z0 x1 ...: the tree's dataset (it points into it)
   std::vector<int> to_cloud;   // tree index -> cloud index (empty: the identity)
   std::unique_ptr<Tree> tree;
   flann::SearchParams params{/*checks=*/-1, /*eps=*/0.0f, /*sorted=*/true};
