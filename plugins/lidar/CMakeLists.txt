@@ -7,6 +7,9 @@
 # directly (one query at a time: pcl::KdTreeFLANN's search opens an OpenMP region per call); its
 # headers stay out of every header here. These two components need neither VTK nor MPI.
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree)
+# Threads for the per-sweep and per-window loops over independent points and frame pairs
+# (parallel_chunks.h: results joined in a fixed order).
+find_package(Threads REQUIRED)
 
 set(VILOG_LIDAR_FRONTEND_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/scan_files.cpp
@@ -25,7 +28,7 @@ set(VILOG_LIDAR_FRONTEND_SOURCES
 # the tests and benchmarks (tests/lidar).
 vilog_add_plugin_objects(vilog_lidar_frontend
   SOURCES ${VILOG_LIDAR_FRONTEND_SOURCES}
-  LIBRARIES Eigen3::Eigen Ceres::ceres)
+  LIBRARIES Eigen3::Eigen Ceres::ceres Threads::Threads)
 target_include_directories(vilog_lidar_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # PCL (FLANN) only where it is used: point_index.cpp includes it; its libraries reach whoever
 # links the objects (PUBLIC), its include folders and definitions stay private.
@@ -39,7 +42,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/factor.cmake)
 vilog_add_plugin_objects(vilog_plugin_lidar_objects
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lidar_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lidar_plugin.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/lidar_depth_provider.cpp
-  LIBRARIES vilog_lidar_frontend vilog_lidar_factor yaml-cpp Eigen3::Eigen)
+  LIBRARIES vilog_lidar_frontend vilog_lidar_factor yaml-cpp Eigen3::Eigen Threads::Threads)
 target_include_directories(vilog_plugin_lidar_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 vilog_add_plugin(vilog_plugin_lidar SOURCES plugin.cpp
   OBJECTS vilog_plugin_lidar_objects vilog_lidar_frontend vilog_lidar_factor)

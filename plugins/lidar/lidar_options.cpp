@@ -122,6 +122,11 @@ ParamSchema lidarParameters() {
           .greaterThan(0.0)
           .range(0.0, 1000.0)
           .unit("m"),
+      ParamSpec::integer("threads",
+                         "threads finding a sweep's plane points and associating the window's frame "
+                         "pairs (0: one a core); the factors are the same for any number")
+          .withDefault("0")
+          .range(0, 64),
       ParamSpec::map(
           "depth",
           "the depth_provider service (a camera's feature depth): a keyframe's de-skewed map near "
@@ -232,6 +237,7 @@ LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefi
   o.degenerate_min_eigenvalue =
       readParam(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
   o.degenerate_length_m = readParam(params, "degenerate_length_m", o.degenerate_length_m, prefix);
+  o.threads = readParam(params, "threads", o.threads, prefix);
   const YAML::Node depth = paramChild(params, "depth");
   const std::string depth_prefix = joinParamKey(prefix, "depth");
   o.offer_depth = readParam(depth, "offer", o.offer_depth, depth_prefix);

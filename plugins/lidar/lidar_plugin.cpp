@@ -3,13 +3,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <set>
+#include <map>
 #include <sstream>
 #include <cmath>
 #include <variant>
 
 #include "front_end.h"
 #include "lidar_factor.h"
+#include "parallel_chunks.h"
 #include "sweep_deskew.h"
 #include "vilog/errors.h"
 #include "vilog/factors/extrinsic_prior.h"
@@ -80,6 +81,7 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   front_end_.planes.max_neighbour_distance_m = options_.plane_search_m;
   front_end_.planes.max_sigma_m = options_.plane_max_distance_m * 0.6;
   front_end_.planes.min_planarity = options_.plane_min_planarity;
+  front_end_.planes.threads = options_.threads;
   association_ = AssociationOptions{};
   association_.fit.neighbours = options_.plane_neighbours;
   association_.fit.max_neighbour_distance_m = options_.plane_search_m;
@@ -89,6 +91,8 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   association_.max_residual_m = std::max(0.3, 6.0 * options_.point_sigma_m);
   flat_patch_ = FlatPatchOptions{};
   flat_patch_.neighbours = options_.flat_patch_neighbours;
+  // Fewer than the default 10 asked for (3 and up: lidar_options): all of them are needed.
+  flat_patch_.min_neighbours = std::min(flat_patch_.min_neighbours, flat_patch_.neighbours);
   flat_patch_.max_neighbour_distance_m = options_.plane_search_m;
   flat_patch_.max_distance_m = options_.plane_max_distance_m;
   pending_.clear();
@@ -261,19 +265,39 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
     frame.omega_meas = nav.omega_b + nav.bias_gyro;
   }
   FrontEndSweep front = runFrontEnd(std::move(deskewed), front_end_);
-  // At most one plane point per plane voxel: the first (the map is ordered by voxel).
-  std::set<std::array<long, 3>> taken;
+  // At most one plane point per plane voxel: the first (the map is ordered by voxel) whose patch
+  // is flat. The voxels' candidates, in order, are tested voxel by voxel in parallel; the points
+  // kept are then taken in their order, which is what one pass over them in order keeps.
+  const std::vector<PlanePoint>& candidates = front.plane_points;
   const double cell = options_.plane_voxel_m;
-  std::vector<PlanePoint> thinned;
-  for (const PlanePoint& p : front.plane_points) {
-    const std::array<long, 3> key{static_cast<long>(std::floor(p.p_l.x() / cell)),
-                                  static_cast<long>(std::floor(p.p_l.y() / cell)),
-                                  static_cast<long>(std::floor(p.p_l.z() / cell))};
-    if (taken.count(key) != 0) continue;
-    if (flat_patch_.neighbours > 0 && !isFlatPatch(front.map->cloud(), front.map->index(), p, flat_patch_)) continue;
-    taken.insert(key);
-    thinned.push_back(p);
+  std::map<std::array<long, 3>, std::size_t> cell_of_key;
+  std::vector<std::vector<std::size_t>> cells;  // candidate indices, ascending
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Eigen::Vector3d& p = candidates[k].p_l;
+    const std::array<long, 3> key{static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
+                                  static_cast<long>(std::floor(p.z() / cell))};
+    const auto [it, inserted] = cell_of_key.emplace(key, cells.size());
+    if (inserted) cells.emplace_back();
+    cells[it->second].push_back(k);
   }
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> kept(cells.size(), kNone);
+  const PlaneMap& map = *front.map;
+  forEachChunk(cells.size(), 64, options_.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      for (std::size_t k : cells[c]) {
+        if (flat_patch_.neighbours == 0 || isFlatPatch(map.cloud(), map.index(), candidates[k], flat_patch_)) {
+          kept[c] = k;
+          break;
+        }
+      }
+    }
+  });
+  kept.erase(std::remove(kept.begin(), kept.end(), kNone), kept.end());
+  std::sort(kept.begin(), kept.end());
+  std::vector<PlanePoint> thinned;
+  thinned.reserve(kept.size());
+  for (std::size_t k : kept) thinned.push_back(candidates[k]);
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
   frame.map = std::move(front.map);
   debug(at(sweep.cloud.stamp) + "keyframe " + std::to_string(sweep.keyframe) + ", " +
@@ -310,32 +334,51 @@ void LidarPlugin::emit(WindowBatch& batch) {
     priors_emitted_ = true;
   }
   book_->sync([this](FactorId id) { return context_.graph->isActive(id); });
-  for (const auto& [kf, frame] : frames_) associate(frame, batch);
+  // Every frame i of the window against the pairs_back frames before it. The graph is read here,
+  // in this thread; the pairs are associated in parallel (each reads only its two frames), and
+  // their factors added in this order, which is the serial one.
+  const Pose T_b_l = currentTbl();
+  std::vector<FramePairs> frames;
+  std::vector<PairAssociation> pairs;
+  for (auto it = frames_.begin(); it != frames_.end(); ++it) {
+    const Frame& frame_i = it->second;
+    const std::optional<Pose> T_w_bi = poseOf(frame_i.keyframe);
+    if (!T_w_bi || context_.graph->isDegraded(name_, frame_i.keyframe)) continue;
+    FramePairs entry{&frame_i, *T_w_bi, pairs.size(), pairs.size()};
+    auto j_it = it;
+    for (int back = 0; back < options_.pairs_back && j_it != frames_.begin(); ++back) {
+      --j_it;
+      const std::optional<Pose> T_w_bj = poseOf(j_it->second.keyframe);
+      if (!T_w_bj) continue;
+      const Pose T_lj_li = T_b_l.inverse() * T_w_bj->inverse() * (*T_w_bi) * T_b_l;
+      pairs.push_back(PairAssociation{&frame_i, &j_it->second, *T_w_bj, T_lj_li, {}});
+    }
+    entry.end = pairs.size();
+    frames.push_back(entry);
+  }
+  forEachChunk(pairs.size(), 1, options_.threads, [&](std::size_t k, std::size_t, std::size_t) {
+    PairAssociation& pair = pairs[k];
+    pair.found = associatePlanes(pair.frame_i->plane_points, pair.T_lj_li, *pair.frame_j->map, association_);
+  });
+  for (const FramePairs& f : frames) addFactors(f, pairs, T_b_l, batch);
 }
 
-void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
-  const std::optional<Pose> T_w_bi = poseOf(frame_i.keyframe);
-  if (!T_w_bi || context_.graph->isDegraded(name_, frame_i.keyframe)) return;
-  const Pose T_b_l = currentTbl();
+void LidarPlugin::addFactors(const FramePairs& pairs_of_i, const std::vector<PairAssociation>& pairs,
+                             const Pose& T_b_l, WindowBatch& batch) {
+  const Frame& frame_i = *pairs_of_i.frame;
+  const Pose& T_w_bi = pairs_of_i.T_w_bi;
   LidarPlaneFactor::Calibration calibration;
   calibration.T_b_l = T_b_l;
   calibration.dt_s = currentDt();
   if (options_.estimate_extrinsic) calibration.extrinsic_block = state_names::extrinsic(name_);
   if (options_.estimate_dt) calibration.dt_block = state_names::timeOffset(name_);
 
-
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   int added = 0;
-  auto j_it = frames_.find(frame_i.keyframe);
-  for (int back = 0; back < options_.pairs_back && j_it != frames_.begin(); ++back) {
-    --j_it;
-    const Frame& frame_j = j_it->second;
-    const std::optional<Pose> T_w_bj = poseOf(frame_j.keyframe);
-    if (!T_w_bj) continue;
-    const Pose T_lj_li = T_b_l.inverse() * T_w_bj->inverse() * (*T_w_bi) * T_b_l;
-    const std::vector<PlaneCorrespondence> found =
-        associatePlanes(frame_i.plane_points, T_lj_li, *frame_j.map, association_);
-    for (const PlaneCorrespondence& c : found) {
+  for (std::size_t k = pairs_of_i.begin; k < pairs_of_i.end; ++k) {
+    const Frame& frame_j = *pairs[k].frame_j;
+    const Pose& T_w_bj = pairs[k].T_w_bj;
+    for (const PlaneCorrespondence& c : pairs[k].found) {
       const CorrespondenceKey key{frame_i.keyframe, c.point, frame_j.keyframe};
       const CorrespondenceBook::Offer offer = book_->offer(key);
       if (!offer.allowed()) continue;
@@ -355,8 +398,8 @@ void LidarPlugin::associate(const Frame& frame_i, WindowBatch& batch) {
       book_->commit(key, id);
       ++added;
       // The frame's information on its own pose: ∂e/∂[δp, δθ/L] of pose i.
-      const Eigen::Vector3d n_w = T_w_bj->q * (T_b_l.q * c.n_j);
-      const Eigen::Vector3d a_w = T_w_bi->q * (T_b_l * c.p_i);
+      const Eigen::Vector3d n_w = T_w_bj.q * (T_b_l.q * c.n_j);
+      const Eigen::Vector3d a_w = T_w_bi.q * (T_b_l * c.p_i);
       Eigen::Matrix<double, 6, 1> g;
       g.head<3>() = n_w;
       g.tail<3>() = -(so3::hat(a_w).transpose() * n_w) / options_.degenerate_length_m;

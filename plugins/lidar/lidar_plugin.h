@@ -32,7 +32,9 @@ namespace vilog::lidar {
 /// columns), ranges outside [min_range_m, max_range_m] dropped, voxel-filtered (`voxel_m`) into
 /// the keyframe's map (its own LiDAR frame: a world-frame change never touches it), and its plane
 /// points extracted (local PCA, neighbours spanning at least two rings). readyUntil() holds a
-/// window back while a sweep of one of its keyframes waits for that.
+/// window back while a sweep of one of its keyframes waits for that. The plane points, their
+/// flat-patch checks and the window's frame pairs run on `threads` threads (parallel_chunks.h),
+/// their results joined in the serial order: the factors do not depend on the thread count.
 ///
 /// Factors: in each emit(), every LiDAR keyframe i of the window is associated against the
 /// `pairs_back` LiDAR keyframes before it: its plane points taken through the current T_b_l and
@@ -112,8 +114,25 @@ class LidarPlugin final : public SensorPlugin {
   void processPending();
   // Builds the frame of a de-skewed sweep.
   void buildFrame(const Sweep& sweep, PointCloud deskewed);
-  // Frame i against the frames before it; flags it degenerate when its information is.
-  void associate(const Frame& i, WindowBatch& batch);
+  // Frame i associated against frame j: j's pose, i's LiDAR frame in j's, the correspondences.
+  struct PairAssociation {
+    const Frame* frame_i = nullptr;
+    const Frame* frame_j = nullptr;
+    Pose T_w_bj;
+    Pose T_lj_li;
+    std::vector<PlaneCorrespondence> found;
+  };
+  // Frame i (with its pose) and its pairs, [begin, end) of the window's PairAssociations.
+  struct FramePairs {
+    const Frame* frame = nullptr;
+    Pose T_w_bi;
+    std::size_t begin = 0;
+    std::size_t end = 0;
+  };
+  // Frame i's factors from its pairs' correspondences (through the CorrespondenceBook); flags
+  // it degenerate when their information on its pose is.
+  void addFactors(const FramePairs& pairs_of_i, const std::vector<PairAssociation>& pairs, const Pose& T_b_l,
+                  WindowBatch& batch);
   Pose currentTbl() const;
   double currentDt() const;
   std::optional<Pose> poseOf(KeyframeId kf) const;

@@ -41,6 +41,8 @@ struct PlanePoint {
 ///   max_sigma_m                largest spread off the plane (√λ0).
 ///   min_planarity              smallest (√λ1 − √λ0) / √λ2.
 ///   stride                     test every stride-th point only.
+///   threads                    threads testing the points (0: one a core); the result is the
+///                              same for any number.
 struct PlanePointOptions {
   int neighbours = 10;
   int min_neighbours = 6;
@@ -50,6 +52,7 @@ struct PlanePointOptions {
   double max_sigma_m = 0.03;
   double min_planarity = 0.5;
   int stride = 1;
+  int threads = 1;
 };
 
 /// The plane points and why the others were not.

@@ -43,6 +43,10 @@ add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_ch
 vilog_add_test(test_lidar_only SOURCES lidar_only_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
                  vilog_plugin_chi2)
+# The LiDAR plugin's threads: one and two write the same run (urban LI 40 s). Not `unit`.
+vilog_add_test(test_lidar_threads SOURCES lidar_threads_test.cpp LABELS end_to_end)
+add_dependencies(test_lidar_threads vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
+                 vilog_plugin_chi2)
 # The LiDAR-IMU extrinsic from 5 cm / 2 deg off on mav with attitude sweeps (60 s). Not `unit`.
 vilog_add_test(test_lidar_extrinsic SOURCES lidar_extrinsic_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_extrinsic vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar

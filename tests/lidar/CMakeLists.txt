@@ -1,11 +1,12 @@
 # Tests of the LiDAR front end (plugins/lidar, the vilog_lidar_frontend objects): rings from
-# elevation, voxel filter, the k-d tree, plane points, plane association, the point-to-plane residual and the
-# registration, a ray's depth off a map, on synthetic scenes and on the real scans of
-# ../shared/data/lidar.
+# elevation, voxel filter, the k-d tree, plane points (on any number of threads), the chunked
+# parallel loop, plane association, the point-to-plane residual and the registration, a ray's
+# depth off a map, on synthetic scenes and on the real scans of ../shared/data/lidar.
 vilog_add_test(test_lidar
   SOURCES ring_from_elevation_test.cpp voxel_filter_test.cpp point_index_test.cpp plane_points_test.cpp
           plane_association_test.cpp point_to_plane_residual_test.cpp
           point_to_plane_registration_test.cpp scan_files_test.cpp ray_depth_test.cpp
+          parallel_chunks_test.cpp
   LIBRARIES vilog_lidar_frontend)
 target_include_directories(test_lidar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

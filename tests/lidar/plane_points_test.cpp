@@ -168,5 +168,33 @@ TEST(PlanePoints, KittiGroundPointsHaveUpwardNormals) {
   EXPECT_GT(upward, 0.9 * ground);
 }
 
+// The points are tested in chunks on several threads: the result must not depend on how many.
+TEST(PlanePoints, TheSameOnAnyNumberOfThreads) {
+  PointCloud cloud = readKittiBin(test::sharedData("lidar/kitti_hdl64_patchworkpp/000000.bin"));
+  assignRingsFromElevation(cloud, test::kittiRingOptions());
+  const PointCloud filtered = voxelFilter(cloud, VoxelFilterOptions{});
+  const PointIndex index(filtered);
+  PlanePointOptions options;
+  options.threads = 1;
+  const PlanePointResult serial = extractPlanePoints(filtered, index, options);
+  ASSERT_GT(serial.tested, 4 * 1024);  // several chunks
+  for (int threads : {2, 3, 0}) {
+    options.threads = threads;
+    const PlanePointResult parallel = extractPlanePoints(filtered, index, options);
+    EXPECT_EQ(parallel.tested, serial.tested);
+    EXPECT_EQ(parallel.too_few_neighbours, serial.too_few_neighbours);
+    EXPECT_EQ(parallel.one_ring, serial.one_ring);
+    EXPECT_EQ(parallel.not_planar, serial.not_planar);
+    ASSERT_EQ(parallel.points.size(), serial.points.size()) << threads << " threads";
+    for (std::size_t k = 0; k < serial.points.size(); ++k) {
+      ASSERT_EQ(parallel.points[k].index, serial.points[k].index) << threads << " threads, point " << k;
+      ASSERT_EQ(parallel.points[k].n_l, serial.points[k].n_l);
+      ASSERT_EQ(parallel.points[k].d, serial.points[k].d);
+    }
+  }
+  options.threads = -1;
+  EXPECT_THROW(extractPlanePoints(filtered, index, options), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vilog::lidar
