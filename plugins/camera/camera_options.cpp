@@ -89,6 +89,12 @@ ParamSchema cameraParameters() {
           .greaterThan(0.0)
           .range(0.0, 100.0)
           .unit("px"),
+      ParamSpec::boolean("anchor_noise",
+                         "whiten each reprojection residual for its anchor's pixel noise as well as "
+                         "the observer's (the anchor's ray is held fixed by the inverse depth, so its "
+                         "noise reaches every residual of the feature: about twice the variance, "
+                         "which the chi2 policy otherwise reads as inconsistency)")
+          .withDefault("false"),
       ParamSpec::integer("keyframe_every",
                          "every k-th frame with features requests a keyframe at t_stamp + dt")
           .withDefault("2")
@@ -249,6 +255,7 @@ CameraOptions readCameraOptions(const YAML::Node& params, const std::string& pre
   o.dt_sigma_s = readParam(params, "dt_sigma_s", o.dt_sigma_s, prefix);
   o.dt_random_walk_sigma = readParam(params, "dt_random_walk_sigma", o.dt_random_walk_sigma, prefix);
   o.pixel_sigma_px = readParam(params, "pixel_sigma_px", o.pixel_sigma_px, prefix);
+  o.anchor_noise = readParam(params, "anchor_noise", o.anchor_noise, prefix);
   o.keyframe_every = readParam(params, "keyframe_every", o.keyframe_every, prefix);
   o.keyframe_tolerance_s = readParam(params, "keyframe_tolerance_s", o.keyframe_tolerance_s, prefix);
   o.min_depth_m = readParam(params, "min_depth_m", o.min_depth_m, prefix);

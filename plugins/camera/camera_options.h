@@ -31,6 +31,7 @@ struct CameraOptions {
   double dt_sigma_s = 0.02;             // prior of the first (or the shared) offset
   double dt_random_walk_sigma = 3e-4;   // s/√s, between consecutive per-keyframe offsets
   double pixel_sigma_px = 1.0;
+  bool anchor_noise = false;            // whiten for the anchor's pixel noise too (anchor_noise.h)
   int keyframe_every = 2;               // every k-th frame with features becomes a keyframe
   double keyframe_tolerance_s = 0.002;
   double min_depth_m = 0.5;

@@ -6,6 +6,7 @@
 #include <unordered_set>
 #include <variant>
 
+#include "anchor_noise.h"
 #include "depth_prior_factor.h"
 #include "offset_random_walk.h"
 #include "triangulation.h"
@@ -497,8 +498,11 @@ void CameraPlugin::addFactor(std::uint64_t id, Track& track, KeyframeId j, Windo
   obs.offered = true;
   if (j == track.anchor || context_.graph->isDegraded(name_, j)) return;
   const TrackObservation& anchor = track.observations.at(track.anchor);
+  const Eigen::Matrix2d sqrt_information =
+      options_.anchor_noise ? whiteningWithAnchorNoise(anchor.sqrt_information, obs.sqrt_information)
+                            : obs.sqrt_information;
   obs.factor = batch.add(std::make_shared<ReprojectionFactor>(
-      featureBlock(id), anchor.observation, obs.observation, obs.sqrt_information,
+      featureBlock(id), anchor.observation, obs.observation, sqrt_information,
       calibrationFor(track.anchor, j)));
   if (!obs.made) ++factors_made_;
   obs.made = true;

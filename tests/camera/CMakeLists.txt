@@ -1,10 +1,11 @@
 # Tests of the camera plugin's pieces (plugins/camera): the pinhole-radtan model, the
 # reprojection factor (eq. 6–8) against synthetic geometry and the conformance kit's factor
 # checks, the offsets' random walk, the triangulation (with the wrong rays left out), the
-# equidistant lens model, the LiDAR depth prior and its ray conversion.
+# equidistant lens model, the LiDAR depth prior and its ray conversion, the whitening for the
+# anchor's pixel noise.
 vilog_add_test(test_camera_factor
   SOURCES reprojection_factor_test.cpp camera_intrinsics_test.cpp camera_equidistant_test.cpp
-          triangulation_test.cpp depth_prior_factor_test.cpp
+          triangulation_test.cpp depth_prior_factor_test.cpp anchor_noise_test.cpp
   LIBRARIES vilog_camera_factor vilog_conformance)
 
 # The front end (plugins/camera/feature_tracker.*, OpenCV): the graf sequence of
