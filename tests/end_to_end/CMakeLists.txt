@@ -43,6 +43,10 @@ add_dependencies(test_imu_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_ch
 vilog_add_test(test_lidar_only SOURCES lidar_only_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_only vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
                  vilog_plugin_chi2)
+# Issue 11's required LI drift (1 % of the distance) on urban 1200 s, seeds 1-3 (label `long`).
+vilog_add_test(test_lidar_only_seeds SOURCES lidar_only_seeds_test.cpp LABELS long)
+add_dependencies(test_lidar_only_seeds vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
+                 vilog_plugin_chi2)
 # The LiDAR plugin's threads: one and two write the same run (urban LI 40 s). Not `unit`.
 vilog_add_test(test_lidar_threads SOURCES lidar_threads_test.cpp LABELS end_to_end)
 add_dependencies(test_lidar_threads vilog_plugin_sim vilog_plugin_imu vilog_plugin_lidar
