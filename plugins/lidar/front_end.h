@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -23,10 +24,11 @@ struct FrontEndOptions {
 
 /// The filtered sweep as a map (the cloud a later frame's points are associated against, with
 /// its k-d tree: built once, used for the plane points and for association) and its plane
-/// points (indices into map->cloud()).
+/// points (indices into map->cloud()); map_source: each map point's index in the input sweep.
 struct FrontEndSweep {
   std::unique_ptr<PlaneMap> map;
   std::vector<PlanePoint> plane_points;
+  std::vector<std::uint32_t> map_source;
 };
 
 FrontEndSweep runFrontEnd(PointCloud sweep, const FrontEndOptions& options);

@@ -122,6 +122,12 @@ ParamSchema lidarParameters() {
           .greaterThan(0.0)
           .range(0.0, 1000.0)
           .unit("m"),
+      ParamSpec::string("factor_log",
+                        "a CSV file (evaluation): one line a point-to-plane factor as it is made: the "
+                        "kernel's factor id (culling.csv's), keyframe i, the stamp (ns) of i's sweep as "
+                        "received and the point's index in it, keyframe j and its sweep's stamp; "
+                        "empty: none")
+          .withDefault("\"\""),
       ParamSpec::integer("threads",
                          "threads finding a sweep's plane points and associating the window's frame "
                          "pairs (0: one a core); the factors are the same for any number")
@@ -238,6 +244,7 @@ LidarOptions readLidarOptions(const YAML::Node& params, const std::string& prefi
       readParam(params, "degenerate_min_eigenvalue", o.degenerate_min_eigenvalue, prefix);
   o.degenerate_length_m = readParam(params, "degenerate_length_m", o.degenerate_length_m, prefix);
   o.threads = readParam(params, "threads", o.threads, prefix);
+  o.factor_log = readParam(params, "factor_log", o.factor_log, prefix);
   const YAML::Node depth = paramChild(params, "depth");
   const std::string depth_prefix = joinParamKey(prefix, "depth");
   o.offer_depth = readParam(depth, "offer", o.offer_depth, depth_prefix);

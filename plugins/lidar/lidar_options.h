@@ -36,6 +36,7 @@ struct LidarOptions {
   int pairs_back = 2;               // j ∈ {i−1, …, i−pairs_back} of the LiDAR keyframes
   double degenerate_min_eigenvalue = 50.0;  // see lidarParameters()
   double degenerate_length_m = 10.0;
+  std::string factor_log;           // CSV of every factor made ("" none)
   int threads = 0;                  // plane points, flat patches, association; 0: one a core
   bool offer_depth = true;          // depth.offer: offer the depth_provider service
   RayDepthOptions depth;            // depth.*: how it reads a ray's depth off a keyframe's map

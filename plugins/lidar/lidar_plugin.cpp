@@ -13,6 +13,7 @@
 #include "parallel_chunks.h"
 #include "sweep_deskew.h"
 #include "vilog/errors.h"
+#include "vilog/param_read.h"
 #include "vilog/factors/extrinsic_prior.h"
 #include "vilog/so3.h"
 #include "vilog/state_names.h"
@@ -100,6 +101,15 @@ void LidarPlugin::configure(const YAML::Node& params, const PluginContext& conte
   last_stamp_.reset();
   sweeps_seen_ = 0;
   priors_emitted_ = false;
+  factor_log_.reset();
+  if (!options_.factor_log.empty()) {
+    factor_log_ = std::make_unique<std::ofstream>(options_.factor_log);
+    if (!*factor_log_) {
+      throw ConfigError(joinParamKey(context.config_path, "factor_log"),
+                        "a file that can be written (" + options_.factor_log + ")");
+    }
+    *factor_log_ << "factor,keyframe,sweep_stamp_ns,point,keyframe_j,sweep_stamp_j_ns\n";
+  }
 }
 
 void LidarPlugin::initialize(const SensorContext& context) {
@@ -188,10 +198,13 @@ void LidarPlugin::consume(const MeasurementData& measurement) {
   PointCloud kept;
   kept.stamp = sweep->stamp;
   kept.points.reserve(sweep->points.size());
+  std::vector<std::uint32_t> source;
+  source.reserve(sweep->points.size());
   const double min2 = options_.min_range_m * options_.min_range_m;
   const double max2 = options_.max_range_m * options_.max_range_m;
   std::size_t bad = 0;
-  for (const LidarPoint& p : sweep->points) {
+  for (std::size_t i = 0; i < sweep->points.size(); ++i) {
+    const LidarPoint& p = sweep->points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) ||
         !std::isfinite(p.time_offset_s)) {
       ++bad;
@@ -200,6 +213,7 @@ void LidarPlugin::consume(const MeasurementData& measurement) {
     const double r2 = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
     if (r2 < min2 || r2 > max2) continue;
     kept.points.push_back(p);
+    source.push_back(static_cast<std::uint32_t>(i));
   }
   if (bad > 0) warn(at(sweep->stamp) + std::to_string(bad) + " non-finite point(s) dropped");
   if (kept.points.empty()) {
@@ -209,7 +223,7 @@ void LidarPlugin::consume(const MeasurementData& measurement) {
   }
   last_stamp_ = sweep->stamp;
   if (sweeps_seen_++ % options_.keyframe_every != 0) return;
-  pending_.push_back(Sweep{std::move(kept), kNoKeyframe, 0, 0.0});
+  pending_.push_back(Sweep{std::move(kept), std::move(source), kNoKeyframe, 0, 0.0});
   processPending();
 }
 
@@ -299,6 +313,11 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
   thinned.reserve(kept.size());
   for (std::size_t k : kept) thinned.push_back(candidates[k]);
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
+  frame.sweep_stamp = sweep.cloud.stamp;
+  frame.plane_source.reserve(frame.plane_points.size());
+  for (const PlanePoint& p : frame.plane_points) {
+    frame.plane_source.push_back(sweep.source.at(front.map_source.at(p.index)));
+  }
   frame.map = std::move(front.map);
   debug(at(sweep.cloud.stamp) + "keyframe " + std::to_string(sweep.keyframe) + ", " +
         std::to_string(frame.map->cloud().points.size()) + " map points, " +
@@ -396,6 +415,11 @@ void LidarPlugin::addFactors(const FramePairs& pairs_of_i, const std::vector<Pai
       const FactorId id = batch.add(std::make_shared<LidarPlaneFactor>(corr, calibration));
       if (offer.retire) batch.retire(*offer.retire);
       book_->commit(key, id);
+      if (factor_log_) {
+        *factor_log_ << id << ',' << frame_i.keyframe << ',' << frame_i.sweep_stamp << ','
+                     << frame_i.plane_source.at(c.point) << ',' << frame_j.keyframe << ','
+                     << frame_j.sweep_stamp << '\n';
+      }
       ++added;
       // The frame's information on its own pose: ∂e/∂[δp, δθ/L] of pose i.
       const Eigen::Vector3d n_w = T_w_bj.q * (T_b_l.q * c.n_j);

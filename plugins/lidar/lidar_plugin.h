@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -95,6 +96,7 @@ class LidarPlugin final : public SensorPlugin {
  private:
   struct Sweep {
     PointCloud cloud;
+    std::vector<std::uint32_t> source;  // each kept point's index in the sweep as received
     KeyframeId keyframe = kNoKeyframe;
     Timestamp keyframe_stamp = 0;
     double dt0_s = 0.0;
@@ -105,6 +107,8 @@ class LidarPlugin final : public SensorPlugin {
     double dt0_s = 0.0;
     Eigen::Vector3d omega_meas = Eigen::Vector3d::Zero();  // gyro reading at the keyframe, b
     std::vector<PlanePoint> plane_points;
+    std::vector<std::uint32_t> plane_source;  // each plane point's index in the sweep as received
+    Timestamp sweep_stamp = 0;                // the sweep's stamp as received
     std::unique_ptr<PlaneMap> map;
   };
 
@@ -153,6 +157,7 @@ class LidarPlugin final : public SensorPlugin {
   bool priors_emitted_ = false;
   mutable std::shared_ptr<ImuPropagation> propagation_;
   std::shared_ptr<LidarDepthProvider> depth_;
+  std::unique_ptr<std::ofstream> factor_log_;  // options_.factor_log
 };
 
 }  // namespace vilog::lidar

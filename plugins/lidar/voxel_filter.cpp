@@ -12,6 +12,10 @@
 namespace vilog::lidar {
 
 PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options) {
+  return voxelFilter(cloud, options, nullptr);
+}
+
+PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options, std::vector<std::uint32_t>* source) {
   if (!(options.leaf_m > 0)) throw std::invalid_argument("voxelFilter: leaf_m must be > 0");
   const double min_range_sq = options.min_range_m * options.min_range_m;
   const double inv_leaf = 1.0 / options.leaf_m;
@@ -56,6 +60,10 @@ PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& option
   std::size_t voxels = 0;
   for (std::size_t k = 0; k < keyed.size(); ++k) voxels += (k == 0 || keyed[k].first != keyed[k - 1].first) ? 1 : 0;
   out.points.reserve(voxels);
+  if (source != nullptr) {
+    source->clear();
+    source->reserve(voxels);
+  }
   for (std::size_t begin = 0; begin < keyed.size();) {
     std::size_t end = begin;
     double cx = 0, cy = 0, cz = 0;
@@ -81,6 +89,7 @@ PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& option
       }
     }
     out.points.push_back(cloud.points[best]);
+    if (source != nullptr) source->push_back(best);
     begin = end;
   }
   return out;

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+#include <vector>
 #include "vilog/measurements/point_cloud.h"
 
 namespace vilog::lidar {
@@ -15,5 +17,7 @@ struct VoxelFilterOptions {
 };
 
 PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options = {});
+/// The same, with `source` (when not null) set to each output point's index in `cloud`.
+PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options, std::vector<std::uint32_t>* source);
 
 }  // namespace vilog::lidar

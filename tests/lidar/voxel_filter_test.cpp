@@ -1,7 +1,11 @@
 #include "voxel_filter.h"
 
+#include <cstdint>
+#include <limits>
+#include <random>
 #include <set>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -60,6 +64,36 @@ TEST(VoxelFilter, RefusesANonPositiveLeaf) {
   VoxelFilterOptions options;
   options.leaf_m = 0.0;
   EXPECT_THROW(voxelFilter(PointCloud{}, options), std::invalid_argument);
+}
+
+// Each kept point's index in the input (what the LiDAR plugin's factor_log names): the input's
+// point itself, the same points as without the indices.
+TEST(VoxelFilter, NamesEachKeptPointsIndexInTheInput) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-3.f, 3.f);
+  PointCloud cloud;
+  for (int i = 0; i < 2000; ++i) {
+    LidarPoint p;
+    p.x = u(rng);
+    p.y = u(rng);
+    p.z = u(rng);
+    p.time_offset_s = 1e-4f * static_cast<float>(i);
+    cloud.points.push_back(p);
+  }
+  cloud.points[7].x = std::numeric_limits<float>::quiet_NaN();  // dropped, not renumbered
+  VoxelFilterOptions options;
+  options.leaf_m = 0.5;
+  std::vector<std::uint32_t> source;
+  const PointCloud out = voxelFilter(cloud, options, &source);
+  ASSERT_EQ(source.size(), out.points.size());
+  ASSERT_GT(out.points.size(), 100u);
+  for (std::size_t k = 0; k < out.points.size(); ++k) {
+    ASSERT_LT(source[k], cloud.points.size());
+    EXPECT_NE(source[k], 7u);
+    EXPECT_EQ(out.points[k].time_offset_s, cloud.points[source[k]].time_offset_s) << k;
+    EXPECT_EQ(out.points[k].x, cloud.points[source[k]].x) << k;
+  }
+  EXPECT_EQ(voxelFilter(cloud, options).points.size(), out.points.size());
 }
 
 }  // namespace
