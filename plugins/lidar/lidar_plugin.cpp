@@ -256,10 +256,11 @@ void LidarPlugin::processPending() {
     if (!imu) return;
     const SweepSpan span = sweepSpan(sweep.cloud, sweep.dt0_s);
     if (imu->coveredUntil() < span.end) return;
-    DeskewResult result = deskewSweep(sweep.cloud, *imu, currentTbl(), sweep.dt0_s);
+    const Pose T_b_l = currentTbl();
+    DeskewResult result = deskewSweep(sweep.cloud, *imu, T_b_l, sweep.dt0_s);
     if (result.status == DeskewStatus::kNotReady) return;
     if (result.status == DeskewStatus::kDone) {
-      buildFrame(sweep, std::move(result.cloud));
+      buildFrame(sweep, std::move(result), T_b_l);
     } else {
       warn(at(sweep.cloud.stamp) + "dropped: " + result.message);
     }
@@ -267,7 +268,7 @@ void LidarPlugin::processPending() {
   }
 }
 
-void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
+void LidarPlugin::buildFrame(const Sweep& sweep, DeskewResult deskewed, const Pose& T_b_l) {
   if (!context_.graph->keyframe(sweep.keyframe)) return;  // left the window meanwhile
   Frame frame;
   frame.keyframe = sweep.keyframe;
@@ -278,7 +279,9 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
       imu && imu->navStateAt(sweep.keyframe_stamp, nav)) {
     frame.omega_meas = nav.omega_b + nav.bias_gyro;
   }
-  FrontEndSweep front = runFrontEnd(std::move(deskewed), front_end_);
+  const std::vector<Pose> T_bk_b = std::move(deskewed.T_bk_b);
+  const std::vector<std::uint32_t> column_of_point = std::move(deskewed.column_of_point);
+  FrontEndSweep front = runFrontEnd(std::move(deskewed.cloud), front_end_);
   // At most one plane point per plane voxel: the first (the map is ordered by voxel) whose patch
   // is flat. The voxels' candidates, in order, are tested voxel by voxel in parallel; the points
   // kept are then taken in their order, which is what one pass over them in order keeps.
@@ -315,8 +318,15 @@ void LidarPlugin::buildFrame(const Sweep& sweep, PointCloud deskewed) {
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
   frame.sweep_stamp = sweep.cloud.stamp;
   frame.plane_source.reserve(frame.plane_points.size());
+  frame.plane_raw.reserve(frame.plane_points.size());
+  frame.plane_T_bk_b.reserve(frame.plane_points.size());
+  frame.T_b_l_deskew = T_b_l;
   for (const PlanePoint& p : frame.plane_points) {
-    frame.plane_source.push_back(sweep.source.at(front.map_source.at(p.index)));
+    const std::uint32_t kept = front.map_source.at(p.index);  // index in sweep.cloud
+    frame.plane_source.push_back(sweep.source.at(kept));
+    const LidarPoint& raw = sweep.cloud.points.at(kept);
+    frame.plane_raw.emplace_back(raw.x, raw.y, raw.z);
+    frame.plane_T_bk_b.push_back(T_bk_b.at(column_of_point.at(kept)));
   }
   frame.map = std::move(front.map);
   debug(at(sweep.cloud.stamp) + "keyframe " + std::to_string(sweep.keyframe) + ", " +
@@ -353,6 +363,7 @@ void LidarPlugin::emit(WindowBatch& batch) {
     priors_emitted_ = true;
   }
   book_->sync([this](FactorId id) { return context_.graph->isActive(id); });
+  redeskewFrames();
   // Every frame i of the window against the pairs_back frames before it. The graph is read here,
   // in this thread; the pairs are associated in parallel (each reads only its two frames), and
   // their factors added in this order, which is the serial one.
@@ -380,6 +391,24 @@ void LidarPlugin::emit(WindowBatch& batch) {
     pair.found = associatePlanes(pair.frame_i->plane_points, pair.T_lj_li, *pair.frame_j->map, association_);
   });
   for (const FramePairs& f : frames) addFactors(f, pairs, T_b_l, batch);
+}
+
+void LidarPlugin::redeskewFrames() {
+  // A frame was de-skewed with the T_b_l of its sweep's arrival; with a 2° error the distortion
+  // left is ~5 mm per metre of range (issue 11). Its plane points are de-skewed again once T_b_l
+  // has moved by more than this since (0.01° leaves ≤ 2 mm at 80 m); its map, which frame j's
+  // plane fits use, is not.
+  constexpr double kMoveM = 1e-3;
+  constexpr double kMoveRad = 0.01 * kDegToRad;
+  const Pose T_b_l = currentTbl();
+  for (auto& [kf, frame] : frames_) {
+    const Pose delta = frame.T_b_l_deskew.inverse() * T_b_l;
+    if (delta.p.norm() <= kMoveM && 2.0 * std::asin(std::min(1.0, delta.q.vec().norm())) <= kMoveRad) continue;
+    for (std::size_t k = 0; k < frame.plane_points.size(); ++k) {
+      frame.plane_points[k].p_l = redeskewPoint(frame.plane_raw[k], frame.plane_T_bk_b[k], T_b_l);
+    }
+    frame.T_b_l_deskew = T_b_l;
+  }
 }
 
 void LidarPlugin::addFactors(const FramePairs& pairs_of_i, const std::vector<PairAssociation>& pairs,

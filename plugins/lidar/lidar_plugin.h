@@ -14,6 +14,7 @@
 #include "lidar_options.h"
 #include "plane_association.h"
 #include "plane_points.h"
+#include "sweep_deskew.h"
 #include "vilog/sensor_plugin.h"
 #include "vilog/services/imu_propagation.h"
 
@@ -30,7 +31,8 @@ namespace vilog::lidar {
 ///
 /// Front end: once the IMU propagation covers the sweep's end (coveredUntil()), the sweep is
 /// de-skewed to its start with the current T_b_l (deskewSweep: one navStatesAt() call for its
-/// columns), ranges outside [min_range_m, max_range_m] dropped, voxel-filtered (`voxel_m`) into
+/// columns; its plane points are de-skewed again before an association once T_b_l has moved by
+/// more than 1 mm or 0.01°, redeskewPoint), ranges outside [min_range_m, max_range_m] dropped, voxel-filtered (`voxel_m`) into
 /// the keyframe's map (its own LiDAR frame: a world-frame change never touches it), and its plane
 /// points extracted (local PCA, neighbours spanning at least two rings). readyUntil() holds a
 /// window back while a sweep of one of its keyframes waits for that. The plane points, their
@@ -108,6 +110,11 @@ class LidarPlugin final : public SensorPlugin {
     Eigen::Vector3d omega_meas = Eigen::Vector3d::Zero();  // gyro reading at the keyframe, b
     std::vector<PlanePoint> plane_points;
     std::vector<std::uint32_t> plane_source;  // each plane point's index in the sweep as received
+    // Each plane point as measured (p_l at its own time) and the body's motion to it from t_k:
+    // what re-de-skews it (redeskewPoint) once T_b_l has moved from T_b_l_deskew.
+    std::vector<Eigen::Vector3d> plane_raw;
+    std::vector<Pose> plane_T_bk_b;
+    Pose T_b_l_deskew;
     Timestamp sweep_stamp = 0;                // the sweep's stamp as received
     std::unique_ptr<PlaneMap> map;
   };
@@ -116,8 +123,10 @@ class LidarPlugin final : public SensorPlugin {
   void debug(const std::string& message) const;
   // Asks for keyframes and de-skews what the IMU covers; stops at the first sweep that waits.
   void processPending();
-  // Builds the frame of a de-skewed sweep.
-  void buildFrame(const Sweep& sweep, PointCloud deskewed);
+  // Builds the frame of a de-skewed sweep (de-skewed with T_b_l).
+  void buildFrame(const Sweep& sweep, DeskewResult deskewed, const Pose& T_b_l);
+  // De-skews the frames' plane points again with the current T_b_l where it moved since.
+  void redeskewFrames();
   // Frame i associated against frame j: j's pose, i's LiDAR frame in j's, the correspondences.
   struct PairAssociation {
     const Frame* frame_i = nullptr;

@@ -93,6 +93,10 @@ DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagat
 
   result.cloud.stamp = sweep.stamp;
   result.cloud.points = sweep.points;
+  const Pose T_bk_w = T_b_l * T_lk_w;
+  result.T_bk_b.reserve(stamps.size());
+  for (const NavSample& s : states) result.T_bk_b.push_back(T_bk_w * s.T_w_b);
+  result.column_of_point.assign(n, kNoColumn);
   std::size_t column = 0;
   Eigen::Matrix3d R_lk_l = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_lk_l = Eigen::Vector3d::Zero();
@@ -105,6 +109,7 @@ DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagat
       p_lk_l = T_lk_l.p;
       have_column = true;
     }
+    result.column_of_point[i] = static_cast<std::uint32_t>(column);
     LidarPoint& out = result.cloud.points[i];
     const Eigen::Vector3d p_l(out.x, out.y, out.z);
     const Eigen::Vector3d p_lk = R_lk_l * p_l + p_lk_l;
@@ -120,6 +125,10 @@ DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagat
   }
   result.status = DeskewStatus::kDone;
   return result;
+}
+
+Eigen::Vector3d redeskewPoint(const Eigen::Vector3d& p_l_t, const Pose& T_bk_b, const Pose& T_b_l) {
+  return T_b_l.inverse() * (T_bk_b * (T_b_l * p_l_t));
 }
 
 }  // namespace vilog::lidar

@@ -1,5 +1,7 @@
 #pragma once
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 #include <string>
 
 #include "vilog/measurements/point_cloud.h"
@@ -25,14 +27,21 @@ enum class DeskewStatus { kDone, kNotReady, kNoPropagation };
 ///                   intensity, ring and time_offset_s (the time the point was measured) kept.
 ///                   A point with a non-finite time_offset_s gets NaN coordinates.
 ///   columns         the number of distinct point times (one propagation stamp each).
+///   T_bk_b, column_of_point   kDone: the body pose at each column's time in the body frame at
+///                   t_k (the IMU's relative motion, which T_b_l does not enter), and each
+///                   point's column (kNoColumn for a point without a time): what
+///                   redeskewPoint() needs to de-skew a point again with another T_b_l.
 ///   invalid_points  points with a non-finite time_offset_s.
 ///   message         why not kDone, naming the sweep's stamp.
+inline constexpr std::uint32_t kNoColumn = 0xffffffffu;
 struct DeskewResult {
   DeskewStatus status = DeskewStatus::kNotReady;
   Timestamp start = 0;
   Timestamp end = 0;
   PointCloud cloud;
   std::size_t columns = 0;
+  std::vector<Pose> T_bk_b;
+  std::vector<std::uint32_t> column_of_point;
   std::size_t invalid_points = 0;
   std::string message;
 };
@@ -56,5 +65,12 @@ SweepSpan sweepSpan(const PointCloud& sweep, double dt_s);
 /// (naming the stamp) for a non-finite dt_s or T_b_l.
 DeskewResult deskewSweep(const PointCloud& sweep, const ImuPropagation& propagation,
                          const Pose& T_b_l, double dt_s);
+
+/// A point measured at time t, p_l(t), de-skewed to t_k through the body's relative motion
+/// T_bk_b (DeskewResult::T_bk_b of its column) with the extrinsic T_b_l:
+///   p_l(t_k) = T_b_l⁻¹ · T_bk_b · T_b_l · p_l(t),
+/// which is deskewSweep()'s map for the same T_b_l. The LiDAR plugin de-skews a frame's plane
+/// points again this way once T_b_l has moved (issue 11: re-de-skew when re-associating).
+Eigen::Vector3d redeskewPoint(const Eigen::Vector3d& p_l_t, const Pose& T_bk_b, const Pose& T_b_l);
 
 }  // namespace vilog::lidar

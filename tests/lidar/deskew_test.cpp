@@ -249,6 +249,37 @@ TEST_F(MavYawTurn, AWrongExtrinsicLeavesDistortion) {
   std::cout << "[ info ] extrinsic 2 deg off: residual distortion up to " << max_per_metre * 1e3 << " mm per metre\n";
 }
 
+// Re-de-skewing (what the plugin does to a frame's plane points once T_b_l has moved): the
+// sweep de-skewed with the 2°-off extrinsic, its points taken again through redeskewPoint with
+// each point's column motion and the true extrinsic, are the sweep de-skewed with the true one,
+// and within the 1 cm of the truth.
+TEST_F(MavYawTurn, ReDeskewingWithTheNewExtrinsicIsDeskewingWithIt) {
+  TruthPropagation truth(trajectory(), start_ns_);
+  const Pose T_b_l_off(T_b_l_->p, Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d::UnitX())) * T_b_l_->q);
+  const DeskewResult off = deskewSweep(*sweep_, truth, T_b_l_off, dt_s_);
+  const DeskewResult right = deskewSweep(*sweep_, truth, *T_b_l_, dt_s_);
+  ASSERT_EQ(off.status, DeskewStatus::kDone);
+  ASSERT_EQ(right.status, DeskewStatus::kDone);
+  ASSERT_EQ(off.column_of_point.size(), sweep_->points.size());
+  ASSERT_EQ(off.T_bk_b.size(), off.columns);
+  double worst_vs_deskew = 0.0, worst_vs_truth = 0.0;
+  int checked = 0;
+  for (std::size_t i = 0; i < sweep_->points.size(); ++i) {
+    const LidarPoint& raw = sweep_->points[i];
+    const Eigen::Vector3d p_raw(raw.x, raw.y, raw.z);
+    const double range = p_raw.norm();
+    if (range > kRangeLimitM || range < 1.0 || off.column_of_point[i] == kNoColumn) continue;
+    const Eigen::Vector3d again = redeskewPoint(p_raw, off.T_bk_b[off.column_of_point[i]], *T_b_l_);
+    const LidarPoint& d = right.cloud.points[i];
+    worst_vs_deskew = std::max(worst_vs_deskew, (again - Eigen::Vector3d(d.x, d.y, d.z)).norm());
+    worst_vs_truth = std::max(worst_vs_truth, (again - truthAtStart(raw)).norm());
+    ++checked;
+  }
+  ASSERT_GT(checked, 1000);
+  EXPECT_LT(worst_vs_deskew, 1e-5);  // float storage of the de-skewed cloud
+  EXPECT_LT(worst_vs_truth, kRequiredErrorM);
+}
+
 TEST_F(MavYawTurn, NotReadyUntilCoveredAndRefusedStampsReported) {
   TruthPropagation truth(trajectory(), start_ns_);
   const SweepSpan span = sweepSpan(*sweep_, dt_s_);
