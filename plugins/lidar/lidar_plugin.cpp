@@ -317,16 +317,13 @@ void LidarPlugin::buildFrame(const Sweep& sweep, DeskewResult deskewed, const Po
   for (std::size_t k : kept) thinned.push_back(candidates[k]);
   frame.plane_points = balancedByNormal(thinned, 2 * options_.max_points_per_pair);
   frame.sweep_stamp = sweep.cloud.stamp;
-  frame.plane_source.reserve(frame.plane_points.size());
-  frame.plane_raw.reserve(frame.plane_points.size());
-  frame.plane_T_bk_b.reserve(frame.plane_points.size());
+  frame.plane_origins.reserve(frame.plane_points.size());
   frame.T_b_l_deskew = T_b_l;
   for (const PlanePoint& p : frame.plane_points) {
     const std::uint32_t kept = front.map_source.at(p.index);  // index in sweep.cloud
-    frame.plane_source.push_back(sweep.source.at(kept));
     const LidarPoint& raw = sweep.cloud.points.at(kept);
-    frame.plane_raw.emplace_back(raw.x, raw.y, raw.z);
-    frame.plane_T_bk_b.push_back(T_bk_b.at(column_of_point.at(kept)));
+    frame.plane_origins.push_back(PlanePointOrigin{sweep.source.at(kept), Eigen::Vector3d(raw.x, raw.y, raw.z),
+                                                   T_bk_b.at(column_of_point.at(kept))});
   }
   frame.map = std::move(front.map);
   debug(at(sweep.cloud.stamp) + "keyframe " + std::to_string(sweep.keyframe) + ", " +
@@ -403,9 +400,10 @@ void LidarPlugin::redeskewFrames() {
   const Pose T_b_l = currentTbl();
   for (auto& [kf, frame] : frames_) {
     const Pose delta = frame.T_b_l_deskew.inverse() * T_b_l;
-    if (delta.p.norm() <= kMoveM && 2.0 * std::asin(std::min(1.0, delta.q.vec().norm())) <= kMoveRad) continue;
+    if (delta.p.norm() <= kMoveM && so3::log(delta.q).norm() <= kMoveRad) continue;
     for (std::size_t k = 0; k < frame.plane_points.size(); ++k) {
-      frame.plane_points[k].p_l = redeskewPoint(frame.plane_raw[k], frame.plane_T_bk_b[k], T_b_l);
+      const PlanePointOrigin& origin = frame.plane_origins[k];
+      frame.plane_points[k].p_l = redeskewPoint(origin.p_raw, origin.T_bk_b, T_b_l);
     }
     frame.T_b_l_deskew = T_b_l;
   }
@@ -446,7 +444,7 @@ void LidarPlugin::addFactors(const FramePairs& pairs_of_i, const std::vector<Pai
       book_->commit(key, id);
       if (factor_log_) {
         *factor_log_ << id << ',' << frame_i.keyframe << ',' << frame_i.sweep_stamp << ','
-                     << frame_i.plane_source.at(c.point) << ',' << frame_j.keyframe << ','
+                     << frame_i.plane_origins.at(c.point).source << ',' << frame_j.keyframe << ','
                      << frame_j.sweep_stamp << '\n';
       }
       ++added;

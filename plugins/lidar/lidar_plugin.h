@@ -103,18 +103,22 @@ class LidarPlugin final : public SensorPlugin {
     Timestamp keyframe_stamp = 0;
     double dt0_s = 0.0;
   };
+  // Where a frame's plane point came from: its index in the sweep as received (factor_log), the
+  // point as measured (p_l at its own time) and the body's motion to it from t_k, which
+  // re-de-skew it (redeskewPoint) once T_b_l has moved.
+  struct PlanePointOrigin {
+    std::uint32_t source = 0;
+    Eigen::Vector3d p_raw = Eigen::Vector3d::Zero();
+    Pose T_bk_b;
+  };
   struct Frame {
     KeyframeId keyframe = kNoKeyframe;
     Timestamp stamp = 0;
     double dt0_s = 0.0;
     Eigen::Vector3d omega_meas = Eigen::Vector3d::Zero();  // gyro reading at the keyframe, b
     std::vector<PlanePoint> plane_points;
-    std::vector<std::uint32_t> plane_source;  // each plane point's index in the sweep as received
-    // Each plane point as measured (p_l at its own time) and the body's motion to it from t_k:
-    // what re-de-skews it (redeskewPoint) once T_b_l has moved from T_b_l_deskew.
-    std::vector<Eigen::Vector3d> plane_raw;
-    std::vector<Pose> plane_T_bk_b;
-    Pose T_b_l_deskew;
+    std::vector<PlanePointOrigin> plane_origins;  // one a plane point, in their order
+    Pose T_b_l_deskew;                        // the T_b_l plane_points are de-skewed with
     Timestamp sweep_stamp = 0;                // the sweep's stamp as received
     std::unique_ptr<PlaneMap> map;
   };

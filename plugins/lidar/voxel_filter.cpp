@@ -11,10 +11,6 @@
 
 namespace vilog::lidar {
 
-PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options) {
-  return voxelFilter(cloud, options, nullptr);
-}
-
 PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options, std::vector<std::uint32_t>* source) {
   if (!(options.leaf_m > 0)) throw std::invalid_argument("voxelFilter: leaf_m must be > 0");
   const double min_range_sq = options.min_range_m * options.min_range_m;

@@ -16,8 +16,8 @@ struct VoxelFilterOptions {
   double min_range_m = 1.0;
 };
 
-PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options = {});
-/// The same, with `source` (when not null) set to each output point's index in `cloud`.
-PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options, std::vector<std::uint32_t>* source);
+/// `source`, when not null, is set to each output point's index in `cloud`.
+PointCloud voxelFilter(const PointCloud& cloud, const VoxelFilterOptions& options = {},
+                       std::vector<std::uint32_t>* source = nullptr);
 
 }  // namespace vilog::lidar

@@ -166,13 +166,17 @@ struct RunAndTruth {
   std::string run_log, sim_log;
   int run_status = -1, sim_status = -1;
 };
-inline RunAndTruth runAndSimulate(const std::string& name, const std::string& config, const std::string& sets) {
+// `sim_sets` go to the simulation only (`--set sensors.lidar0=null`: the truth without the
+// sweeps, which the route does not depend on).
+inline RunAndTruth runAndSimulate(const std::string& name, const std::string& config, const std::string& sets,
+                                  const std::string& sim_sets = "") {
   RunAndTruth r;
   r.root = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(r.root);
   fs::create_directories(r.root);
   r.run_status = runVilog("run " + config + " " + sets + " --out " + (r.root / "run").string(), &r.run_log);
-  r.sim_status = runVilog("sim " + config + " " + sets + " --out " + (r.root / "data").string(), &r.sim_log);
+  r.sim_status = runVilog("sim " + config + " " + sets + " " + sim_sets + " --out " + (r.root / "data").string(),
+                          &r.sim_log);
   return r;
 }
 

@@ -12,30 +12,17 @@
 
 #include <gtest/gtest.h>
 
-#include "run_util.h"
+#include "seed_drift.h"
 
 namespace {
 
 using namespace vilog::e2e;  // NOLINT: test-local helpers
 
 TEST(VisualInertialSeeds, UrbanDriftWithinOnePercentOverTwentyMinutesForEachSeed) {
-  constexpr double kDurationS = 1200.0;
   double worst = 0.0;
   for (int seed = 1; seed <= 3; ++seed) {
-    const RunAndTruth run = runAndSimulate(
-        "vilog_vi_seed" + std::to_string(seed), std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_vi.yaml",
-        "--set source.duration_s=1200 --set source.seed=" + std::to_string(seed));
-    ASSERT_EQ(run.sim_status, 0) << run.sim_log;
-    ASSERT_EQ(run.run_status, 0) << run.run_log;
-    const DriftOfRun d = driftOfRun(run, kDurationS);
-    ASSERT_TRUE(d.finite) << "seed " << seed << ": a written position is not finite";
-    ASSERT_GT(d.distance_m, 1000.0) << "seed " << seed << ": the run drives";
-    const double percent = 100.0 * d.drift_m / d.distance_m;
-    std::cout << "[ vi seeds ] seed " << seed << ": drift " << d.drift_m << " m over " << d.distance_m
-              << " m at " << d.at_s << " s (" << percent << " %)\n";
-    EXPECT_LE(percent, 1.0) << "seed " << seed;
-    worst = std::max(worst, percent);
-    fs::remove_all(run.root);
+    worst = std::max(worst, expectSeedDriftWithin("vi", std::string(VILOG_SOURCE_DIR) + "/configs/sim/urban_vi.yaml",
+                                                  seed, 1200.0, 1.0));
   }
   std::cout << "[ vi seeds ] worst " << worst << " %\n";
 }
